@@ -77,9 +77,31 @@ void SettingFlags::add_to(CLI::App* app) {
   add<float>(icp, "--icp-normal-angle", "normal-compatibility gate in degrees (180 = off)",
              d.icp.max_normal_angle_deg,
              [](PipelineConfig& c, const float& v) { c.icp.max_normal_angle_deg = v; });
-  add<float>(
-      icp, "--icp-huber", "Huber threshold of the residuals in metres (0 = plain least squares)",
-      d.icp.huber_delta_m, [](PipelineConfig& c, const float& v) { c.icp.huber_delta_m = v; });
+  add<std::string>(icp, "--icp-robust", "robust kernel of the residuals: none, huber or tukey",
+                   robust_kernel_name(d.icp.robust_kernel),
+                   [](PipelineConfig& c, const std::string& v) {
+                     c.icp.robust_kernel = parse_robust_kernel(v);
+                   });
+  bindings_.back().option->check(CLI::IsMember({"none", "huber", "tukey"}));
+  add<float>(icp, "--icp-robust-coarse", "robust kernel scale at the coarsest level (m)",
+             d.icp.robust_coarse_m,
+             [](PipelineConfig& c, const float& v) { c.icp.robust_coarse_m = v; });
+  add<float>(icp, "--icp-robust-fine", "robust kernel scale at the finest level (m)",
+             d.icp.robust_fine_m,
+             [](PipelineConfig& c, const float& v) { c.icp.robust_fine_m = v; });
+  add<float>(icp, "--icp-depth-weight-near", "depth weight: full weight at this depth (m)",
+             d.icp.depth_weight_near_m,
+             [](PipelineConfig& c, const float& v) { c.icp.depth_weight_near_m = v; });
+  add<float>(icp, "--icp-depth-weight-far",
+             "depth weight: zero weight at this depth (m; <= near: no depth weighting)",
+             d.icp.depth_weight_far_m,
+             [](PipelineConfig& c, const float& v) { c.icp.depth_weight_far_m = v; });
+  add<double>(icp, "--icp-termination", "a level ends when its step |xi| falls below this",
+              d.icp.termination, [](PipelineConfig& c, const double& v) { c.icp.termination = v; });
+  add<double>(icp, "--motion-prior",
+              "start ICP at the last pose moved on by this fraction of the last frame-to-frame "
+              "motion (0 = last pose, 1 = constant velocity)",
+              d.motion_prior, [](PipelineConfig& c, const double& v) { c.motion_prior = v; });
   add_switch(icp, "--icp-nearest-points", "nearest (not bilinear) lookup of the model points",
              [](PipelineConfig& c) { c.icp.interpolate_points = false; });
   add_switch(icp, "--icp-nearest-normals", "nearest (not bilinear) lookup of the model normals",
@@ -90,6 +112,10 @@ void SettingFlags::add_to(CLI::App* app) {
   add<double>(icp, "--max-residual", "tracking fails above this residual rms (m)",
               d.icp.max_residual_rms_m,
               [](PipelineConfig& c, const double& v) { c.icp.max_residual_rms_m = v; });
+  add<double>(icp, "--min-condition",
+              "tracking fails when the 6x6 system's smallest / largest eigenvalue is below this",
+              d.icp.min_condition,
+              [](PipelineConfig& c, const double& v) { c.icp.min_condition = v; });
 
   auto* cast = app->add_option_group("Ray casting", "the model view ICP tracks against");
   add_switch(cast, "--no-interpolate", "nearest-voxel reads (the paper's Interpolate = 0)",

@@ -4,6 +4,7 @@
 
 #include "knobfusion/map/mesh_extraction.hpp"
 #include "knobfusion/pipeline/render.hpp"
+#include "knobfusion/tracking/motion_model.hpp"
 
 namespace kf {
 
@@ -22,6 +23,12 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
   result.index = frame.index;
   result.timestamp_s = frame.timestamp_s;
   result.T_W_C = last_good_T_W_C_;
+  const auto skip = [&](std::string reason) {
+    result.skipped_reason = std::move(reason);
+    forget_motion();  // the next frame is not the one after the last good pose
+    trajectory_.push_back({frame.timestamp_s, result.T_W_C});
+    return result;
+  };
 
   DepthImage depth;
   {
@@ -30,20 +37,15 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
   }
   const double valid_fraction = static_cast<double>(result.preprocess.valid_pixels) /
                                 static_cast<double>(std::max<std::size_t>(depth.size(), 1));
-  if (valid_fraction < config_.min_valid_fraction) {
-    result.skipped_reason = fmt::format("only {:.1f}% of the depth is valid", 100 * valid_fraction);
-    trajectory_.push_back({frame.timestamp_s, result.T_W_C});
-    return result;
-  }
+  if (valid_fraction < config_.min_valid_fraction)
+    return skip(fmt::format("only {:.1f}% of the depth is valid", 100 * valid_fraction));
 
   // Pose: ground truth, the first frame's start, or ICP against the last ray cast.
   if (config_.pose_source == PoseSource::kGroundTruth ||
       (!has_model_ && config_.start_at_ground_truth)) {
-    if (!ground_truth_T_W_C) {
-      result.skipped_reason = "no ground-truth pose for this frame";
-      trajectory_.push_back({frame.timestamp_s, result.T_W_C});
-      return result;
-    }
+    if (!ground_truth_T_W_C) return skip("no ground-truth pose for this frame");
+    if (!is_valid_pose(*ground_truth_T_W_C, 1e-4))
+      return skip("the ground-truth pose is not a valid rigid transform");
     result.T_W_C = *ground_truth_T_W_C;
     result.tracked = true;
   } else if (!has_model_) {
@@ -51,21 +53,41 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
   } else {
     ScopedStageTimer t(timings_, "track");
     build_depth_pyramid(depth, K_, config_.icp.num_levels, pyramid_);
-    result.tracking = tracker_.track(pyramid_, raycast_, last_good_T_W_C_);
+    result.tracking = tracker_.track(pyramid_, raycast_, initial_estimate());
     result.tracked = result.tracking.ok;
-    if (result.tracked) {
-      result.T_W_C = result.tracking.T_W_C;
-    } else {
-      result.skipped_reason = "tracking failed: " + result.tracking.failure;
-    }
+    if (!result.tracked) return skip("tracking failed: " + result.tracking.failure);
+    result.T_W_C = result.tracking.T_W_C;
   }
-  if (result.tracked) {
-    fuse_and_cast(depth, frame, result.T_W_C, result);
-    last_good_T_W_C_ = result.T_W_C;
+  // The tracker checks its estimate already; this guards every path into the map.
+  if (!is_valid_pose(result.T_W_C, 1e-4)) {
+    result.tracked = false;
+    return skip("the pose is not a valid rigid transform");
   }
+  fuse_and_cast(depth, frame, result.T_W_C, result);
+  accept_pose(result.T_W_C);
   trajectory_.push_back({frame.timestamp_s, result.T_W_C});
   timings_.add("frame", total.elapsed_ms());
   return result;
+}
+
+Pose Pipeline::initial_estimate() const {
+  if (!previous_good_T_W_C_ || config_.motion_prior == 0.0) return last_good_T_W_C_;
+  return extrapolate_pose(*previous_good_T_W_C_, last_good_T_W_C_, config_.motion_prior);
+}
+
+void Pipeline::accept_pose(const Pose& T_W_C) {
+  if (last_frame_accepted_) {
+    previous_good_T_W_C_ = last_good_T_W_C_;
+  } else {
+    previous_good_T_W_C_.reset();
+  }
+  last_good_T_W_C_ = T_W_C;
+  last_frame_accepted_ = true;
+}
+
+void Pipeline::forget_motion() {
+  previous_good_T_W_C_.reset();
+  last_frame_accepted_ = false;
 }
 
 void Pipeline::fuse_and_cast(const DepthImage& depth, const RgbdFrame& frame, const Pose& T_W_C,

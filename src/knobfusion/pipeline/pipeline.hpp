@@ -49,6 +49,9 @@ class Pipeline {
   RgbaImage render_from(const Pose& T_W_C);
 
  private:
+  Pose initial_estimate() const;
+  void accept_pose(const Pose& T_W_C);
+  void forget_motion();
   void fuse_and_cast(const DepthImage& depth, const RgbdFrame& frame, const Pose& T_W_C,
                      FrameResult& result);
 
@@ -63,6 +66,10 @@ class Pipeline {
   DepthPyramid pyramid_;
   bool has_model_ = false;
   Pose last_good_T_W_C_ = Pose::Identity();
+  // The good pose before last_good_T_W_C_, for the motion prior; only set when the two are
+  // consecutive frames (a failed or skipped frame in between resets it).
+  std::optional<Pose> previous_good_T_W_C_;
+  bool last_frame_accepted_ = false;
 };
 
 }  // namespace kf

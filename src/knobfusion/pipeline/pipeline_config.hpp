@@ -22,6 +22,9 @@ struct PipelineConfig {
   bool fuse_color = false;
   // Frames with fewer valid depth readings than this fraction are skipped as corrupt.
   double min_valid_fraction = 0.05;
+  // Initial estimate of ICP: the last pose moved on by this fraction of the last frame-to-frame
+  // motion (0 = the last pose, InfiniTAM; 1 = constant velocity). See tracking/motion_model.hpp.
+  double motion_prior = 0.0;
 };
 
 }  // namespace kf

@@ -47,18 +47,74 @@ KF_FN int kf_sample_nearest(KF_GLOBAL const kf_float4* map, int width, float u, 
   return 1;
 }
 
-/* Settings of one ICP pass (one pyramid level and iteration kind). */
+/* Robust kernels of the per-point weight (iteratively reweighted least squares). */
+#define KF_ICP_ROBUST_NONE 0  /* plain least squares (InfiniTAM v2) */
+#define KF_ICP_ROBUST_HUBER 1 /* w = 1 inside +-c, c / |r| outside */
+#define KF_ICP_ROBUST_TUKEY 2 /* w = (1 - (r / c)^2)^2 inside +-c, 0 (rejected) outside */
+
+/* C++ gives the appended fields of kf_icp_params their "off" defaults, so an initialiser list
+ * written for the first four fields stays complete (no missing-field warning) and keeps the
+ * original behaviour; C and OpenCL C see plain members of the same layout. */
+#ifdef __cplusplus
+#define KF_ICP_OFF = 0
+#else
+#define KF_ICP_OFF
+#endif
+
+/* Settings of one ICP pass (one pyramid level and iteration kind). Fields after the first four
+ * were appended later; 0 means "off" for each of them. */
 typedef struct {
-  float dist_sq_threshold_m2; /* gate on |p_W - q_W|^2 */
-  float min_normal_cos;       /* gate on the angle between model and depth normals; -2 = off */
-  int interpolate_points;     /* paper: PointInterpolation */
-  int interpolate_normals;    /* paper: NormalInterpolation (a no-op in its release) */
+  float dist_sq_threshold_m2;      /* gate on |p_W - q_W|^2 */
+  float min_normal_cos;            /* gate on the angle between model and depth normals; -2 = off */
+  int interpolate_points;          /* paper: PointInterpolation */
+  int interpolate_normals;         /* paper: NormalInterpolation (a no-op in its release) */
+  int robust_kernel KF_ICP_OFF;    /* KF_ICP_ROBUST_* */
+  float robust_scale_m KF_ICP_OFF; /* the kernel's c (<= 0: kernel off) */
+  /* Depth weighting (InfiniTAM v3's extended tracker): w *= (1 - (z - near) / (far - near))^2,
+   * clamped to [0, 1]; Kinect depth noise grows with z^2, so near readings are trusted more.
+   * far <= near: off. */
+  float depth_weight_near_m KF_ICP_OFF;
+  float depth_weight_far_m KF_ICP_OFF;
 } kf_icp_params;
+
+/* Huber weight of residual r (IRLS): 1 inside +-delta, delta / |r| outside; delta <= 0 turns
+ * robust weighting off (InfiniTAM v2's plain least squares). */
+KF_FN float kf_huber_weight(float r, float delta) {
+  const float a = KF_FABS(r);
+  return (delta <= 0.0f || a <= delta) ? 1.0f : delta / a;
+}
+
+/* Tukey's biweight: (1 - (r / c)^2)^2 inside +-c, 0 outside; c <= 0: 1. */
+KF_FN float kf_tukey_weight(float r, float c) {
+  if (c <= 0.0f) return 1.0f;
+  const float t = r / c;
+  if (t * t >= 1.0f) return 0.0f;
+  const float s = 1.0f - t * t;
+  return s * s;
+}
+
+/* The weight of a match with residual r at camera depth z (the product of the robust and the
+ * depth weight), in [0, 1]. */
+KF_FN float kf_icp_point_weight(kf_icp_params params, float r, float depth_m) {
+  float w = 1.0f;
+  if (params.robust_kernel == KF_ICP_ROBUST_HUBER) w = kf_huber_weight(r, params.robust_scale_m);
+  if (params.robust_kernel == KF_ICP_ROBUST_TUKEY) w = kf_tukey_weight(r, params.robust_scale_m);
+  if (params.depth_weight_far_m > params.depth_weight_near_m) {
+    const float s = (depth_m - params.depth_weight_near_m) /
+                    (params.depth_weight_far_m - params.depth_weight_near_m);
+    const float d = 1.0f - KF_FMIN(KF_FMAX(s, 0.0f), 1.0f);
+    w *= d * d;
+  }
+  return w;
+}
 
 /* The term of depth point p_C (camera frame of the frame being tracked), with its normal
  * n_C (w <= 0: unknown, normal gate skipped). The model maps were cast from view V
  * (T_V_W = its inverse pose, K_V its intrinsics). Returns 1 and writes J[6] and r when the
- * point has an accepted match. */
+ * point has an accepted match. The weight w of kf_icp_point_weight is folded in as
+ * sqrt(w) J and sqrt(w) r, so a reduction of w' J^T J, w' J^T r and w' r^2 (w' = 1, or the
+ * backend's own Huber weight) yields the weighted system sum w J^T J, sum w J^T r, sum w r^2
+ * without knowing the weights; a match of weight 0 is rejected (returns 0). */
 KF_FN int kf_icp_point_term(kf_float3 p_C, kf_float4 n_C, kf_pose T_W_C, kf_pose T_V_W,
                             kf_intrinsics K_V, KF_GLOBAL const kf_float4* model_points_W,
                             KF_GLOBAL const kf_float4* model_normals_W, kf_icp_params params,
@@ -97,14 +153,14 @@ KF_FN int kf_icp_point_term(kf_float3 p_C, kf_float4 n_C, kf_pose T_W_C, kf_pose
   J[4] = pxn.y;
   J[5] = pxn.z;
   *r = kf_dot3(n_W, diff);
+  const float w = kf_icp_point_weight(params, *r, p_C.z);
+  if (w <= 0.0f) return 0;
+  if (w < 1.0f) {
+    const float s = KF_SQRT(w);
+    for (int i = 0; i < 6; ++i) J[i] *= s;
+    *r *= s;
+  }
   return 1;
-}
-
-/* Huber weight of residual r (IRLS): 1 inside +-delta, delta / |r| outside; delta <= 0 turns
- * robust weighting off (InfiniTAM v2's plain least squares). */
-KF_FN float kf_huber_weight(float r, float delta) {
-  const float a = KF_FABS(r);
-  return (delta <= 0.0f || a <= delta) ? 1.0f : delta / a;
 }
 
 #endif /* KF_SHARED_ICP_H */

@@ -7,11 +7,31 @@
 #include <algorithm>
 #include <cmath>
 
+#include "knobfusion/core/error.hpp"
+
 namespace kf {
 
 IcpTracker::IcpTracker(IcpTrackerConfig config, IcpBackend& backend)
     : config_(std::move(config)), backend_(backend) {
   if (config_.iterations.empty()) config_.iterations = {1};
+}
+
+std::string robust_kernel_name(RobustKernel kernel) {
+  switch (kernel) {
+    case RobustKernel::kHuber:
+      return "huber";
+    case RobustKernel::kTukey:
+      return "tukey";
+    case RobustKernel::kNone:
+      break;
+  }
+  return "none";
+}
+
+RobustKernel parse_robust_kernel(const std::string& name) {
+  for (RobustKernel k : {RobustKernel::kNone, RobustKernel::kHuber, RobustKernel::kTukey})
+    if (robust_kernel_name(k) == name) return k;
+  throw Error(fmt::format("unknown robust kernel '{}' (expected none, huber or tukey)", name));
 }
 
 void limit_step(Vector6d& xi, double max_translation_m, double max_rotation_rad) {
@@ -50,6 +70,29 @@ void IcpTracker::build_model_pyramid(const RaycastResult& model) {
   }
 }
 
+IcpPassSettings IcpTracker::pass_settings(int level, int levels) const {
+  // s = 1 at the coarsest level, 0 at the finest: gate and kernel scale shrink towards level 0.
+  const float s = levels > 1 ? static_cast<float>(level) / static_cast<float>(levels - 1) : 0.f;
+  const auto lerp = [s](float fine, float coarse) { return fine + s * (coarse - fine); };
+  IcpPassSettings pass;
+  pass.params.dist_sq_threshold_m2 = lerp(config_.dist_sq_fine_m2, config_.dist_sq_coarse_m2);
+  pass.params.min_normal_cos =
+      config_.max_normal_angle_deg >= 180.f
+          ? -2.f
+          : std::cos(config_.max_normal_angle_deg * static_cast<float>(M_PI) / 180.f);
+  pass.params.interpolate_points = config_.interpolate_points ? 1 : 0;
+  pass.params.interpolate_normals = config_.interpolate_normals ? 1 : 0;
+  pass.params.robust_kernel = config_.robust_kernel == RobustKernel::kHuber   ? KF_ICP_ROBUST_HUBER
+                              : config_.robust_kernel == RobustKernel::kTukey ? KF_ICP_ROBUST_TUKEY
+                                                                              : KF_ICP_ROBUST_NONE;
+  pass.params.robust_scale_m = lerp(config_.robust_fine_m, config_.robust_coarse_m);
+  pass.params.depth_weight_near_m = config_.depth_weight_near_m;
+  pass.params.depth_weight_far_m = config_.depth_weight_far_m;
+  pass.huber_delta_m = 0.f;  // the weights are folded into the point terms (shared/icp.h)
+  pass.rotation_only = level >= levels - config_.rotation_only_levels;
+  return pass;
+}
+
 TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult& model,
                                  const Pose& T_init) {
   build_model_pyramid(model);
@@ -57,10 +100,6 @@ TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult&
   Pose T_good = T_init;
   NormalEquations eq_good;
   const int levels = std::min<int>(config_.num_levels, static_cast<int>(frame.levels.size()));
-  const float cos_gate =
-      config_.max_normal_angle_deg >= 180.f
-          ? -2.f
-          : std::cos(config_.max_normal_angle_deg * static_cast<float>(M_PI) / 180.f);
   for (int level = levels - 1; level >= 0; --level) {
     const PyramidLevel& in = frame.levels[level];
     IcpLevelData data;
@@ -71,15 +110,7 @@ TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult&
     data.model_normals_W = level == 0 ? &model.normals_W : &model_normals_[level];
     data.K_model = level == 0 ? model.K : model.K.downsampled(1 << level);
     data.T_W_V = model.T_W_C;
-    IcpPassSettings pass;
-    const float s = levels > 1 ? static_cast<float>(level) / static_cast<float>(levels - 1) : 0.f;
-    pass.params.dist_sq_threshold_m2 =
-        config_.dist_sq_fine_m2 + s * (config_.dist_sq_coarse_m2 - config_.dist_sq_fine_m2);
-    pass.params.min_normal_cos = cos_gate;
-    pass.params.interpolate_points = config_.interpolate_points ? 1 : 0;
-    pass.params.interpolate_normals = config_.interpolate_normals ? 1 : 0;
-    pass.huber_delta_m = config_.huber_delta_m;
-    pass.rotation_only = level >= levels - config_.rotation_only_levels;
+    const IcpPassSettings pass = pass_settings(level, levels);
     const int iterations =
         config_.iterations[std::min<std::size_t>(level, config_.iterations.size() - 1)];
 
@@ -110,8 +141,13 @@ TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult&
       if (xi.norm() < config_.termination) break;
     }
     if (level == 0) {
-      // Quality at the accepted estimate of the finest level.
-      eq_good = backend_.compute(data, T_good, pass);
+      // Quality at the accepted estimate of the finest level, unweighted: the inlier ratio and
+      // residual then mean the same whatever robust or depth weights the solve used.
+      IcpPassSettings plain = pass;
+      plain.params.robust_kernel = KF_ICP_ROBUST_NONE;
+      plain.params.depth_weight_far_m = plain.params.depth_weight_near_m;
+      plain.rotation_only = false;
+      eq_good = backend_.compute(data, T_good, plain);
     }
   }
   result.T_W_C = T_good;

@@ -12,6 +12,8 @@
 
 namespace kf {
 
+enum class RobustKernel { kNone, kHuber, kTukey };
+
 struct IcpTrackerConfig {
   int num_levels = 5;
   int rotation_only_levels = 3;  // the coarsest ones
@@ -23,8 +25,15 @@ struct IcpTrackerConfig {
   float max_normal_angle_deg = 180.f;  // >= 180: no normal gate
   bool interpolate_points = true;
   bool interpolate_normals = true;
-  float huber_delta_m = 0.0f;  // <= 0: plain least squares (InfiniTAM v2)
-  double termination = 1e-3;   // stop a level when |xi| falls below this
+  // Robust weights of the residuals (IRLS); the kernel's scale c is linear in the level like
+  // the distance gate. kNone: plain least squares (InfiniTAM v2).
+  RobustKernel robust_kernel = RobustKernel::kNone;
+  float robust_coarse_m = 0.05f;
+  float robust_fine_m = 0.01f;
+  // Depth weight (1 - (z - near) / (far - near))^2 (InfiniTAM v3); far <= near: off.
+  float depth_weight_near_m = 0.0f;
+  float depth_weight_far_m = 0.0f;
+  double termination = 1e-3;  // stop a level when |xi| falls below this
   // Trust region: one iteration moves at most this far (frame-to-frame motion of a hand-held
   // camera is a few cm and degrees; a longer step is a badly constrained direction).
   double max_step_translation_m = 0.05;
@@ -58,6 +67,7 @@ class IcpTracker {
 
  private:
   void build_model_pyramid(const RaycastResult& model);
+  IcpPassSettings pass_settings(int level, int levels) const;
   void check_quality(const NormalEquations& eq, long valid_pixels, const Pose& T_init,
                      TrackingResult& result) const;
 
@@ -65,6 +75,10 @@ class IcpTracker {
   IcpBackend& backend_;
   std::vector<Image<Float4>> model_points_, model_normals_;  // per level; [0] aliases input
 };
+
+// "none", "huber", "tukey" (the CLI's and the JSON's names); parse throws kf::Error otherwise.
+std::string robust_kernel_name(RobustKernel kernel);
+RobustKernel parse_robust_kernel(const std::string& name);
 
 // Solves (H + lambda diag(H)) xi = -g over all 6 DoF or the rotation block only; returns false
 // when the system is singular.

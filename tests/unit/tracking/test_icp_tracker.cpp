@@ -71,7 +71,8 @@ TEST(IcpTracker, IdentityMotionStaysPut) {
 
 TEST(IcpTracker, RobustWeightsAndNormalGateAlsoConverge) {
   IcpTrackerConfig config;
-  config.huber_delta_m = 0.01f;
+  config.robust_kernel = RobustKernel::kHuber;
+  config.robust_fine_m = 0.01f;
   config.max_normal_angle_deg = 30.f;
   const Pose T_true = motion(-0.01, 0.01, -0.01, -0.012, 0.01, -0.01);
   const TrackingResult r = track_motion(Pose::Identity(), T_true, config);
