@@ -123,8 +123,10 @@ KF_FN int kf_icp_point_term(kf_float3 p_C, kf_float4 n_C, kf_pose T_W_C, kf_pose
   const kf_float3 p_V = kf_pose_apply(T_V_W, p_W);
   float u, v;
   if (!kf_project(K_V, p_V, &u, &v)) return 0;
-  /* Keep the 2x2 bilinear footprint inside the map. */
-  if (u < 0.0f || v < 0.0f || u > (float)(K_V.width - 2) || v > (float)(K_V.height - 2)) return 0;
+  /* Keep the 2x2 bilinear footprint inside the map; written so that a NaN (from a non-finite
+   * pose) fails it too, before it can become an index. */
+  if (!(u >= 0.0f && v >= 0.0f && u <= (float)(K_V.width - 2) && v <= (float)(K_V.height - 2)))
+    return 0;
   kf_float3 q_W, n_W;
   const int have_q = params.interpolate_points
                          ? kf_sample_bilinear(model_points_W, K_V.width, u, v, &q_W)

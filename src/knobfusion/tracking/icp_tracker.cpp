@@ -95,8 +95,13 @@ IcpPassSettings IcpTracker::pass_settings(int level, int levels) const {
 
 TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult& model,
                                  const Pose& T_init) {
-  build_model_pyramid(model);
   TrackingResult result;
+  if (!is_valid_pose(T_init, 1e-4) || !is_valid_pose(model.T_W_C, 1e-4)) {
+    result.T_W_C = T_init;
+    result.failure = "initial estimate or model view is not a valid pose";
+    return result;
+  }
+  build_model_pyramid(model);
   Pose T_good = T_init;
   NormalEquations eq_good;
   const int levels = std::min<int>(config_.num_levels, static_cast<int>(frame.levels.size()));

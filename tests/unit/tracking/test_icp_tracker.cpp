@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "analytic_depth.hpp"
 #include "knobfusion/backend/cpu/cpu_icp_backend.hpp"
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
+#include "knobfusion/core/error.hpp"
 #include "knobfusion/tracking/icp_tracker.hpp"
 
 namespace kf {
@@ -82,6 +85,81 @@ TEST(IcpTracker, RobustWeightsAndNormalGateAlsoConverge) {
   EXPECT_LT(rotation_angle_rad(error), 0.001);
 }
 
+TEST(IcpTracker, TukeyAndDepthWeightsConverge) {
+  IcpTrackerConfig config;
+  config.robust_kernel = RobustKernel::kTukey;
+  config.robust_coarse_m = 0.1f;
+  config.robust_fine_m = 0.02f;
+  config.depth_weight_near_m = 0.2f;
+  config.depth_weight_far_m = 3.0f;
+  const Pose T_true = motion(0.01, -0.012, 0.008, 0.015, -0.01, 0.01);
+  const TrackingResult r = track_motion(Pose::Identity(), T_true, config);
+  ASSERT_TRUE(r.ok) << r.failure;
+  const Pose error = T_true.inverse() * r.T_W_C;
+  EXPECT_LT(error.translation().norm(), 0.001);
+  EXPECT_LT(rotation_angle_rad(error), 0.001);
+  EXPECT_GT(r.inlier_ratio, 0.8);  // reported unweighted, whatever the solve's weights
+}
+
+TEST(IcpTracker, ResidualAboveTheLimitFails) {
+  IcpTrackerConfig config;
+  config.max_residual_rms_m = 1e-7;  // below what float geometry reaches
+  const TrackingResult r = track_motion(Pose::Identity(), motion(0.005, 0, 0, 0, 0, 0), config);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.failure.find("residual"), std::string::npos) << r.failure;
+  EXPECT_GT(r.residual_rms_m, 1e-7);
+}
+
+TEST(IcpTracker, PlaneAloneIsIllConditioned) {
+  // A wall constrains only 3 of the 6 degrees of freedom: sliding along it and turning about
+  // its normal leave the residuals unchanged, so the 6x6 system is singular.
+  test::SphereAndWall scene;
+  scene.with_sphere = false;
+  const PinholeIntrinsics K = intrinsics();
+  CpuMapBackend map(map_config());
+  const DepthImage depth = scene.render(K, Pose::Identity());
+  map.allocate({&depth, nullptr, K, Pose::Identity()});
+  map.integrate({&depth, nullptr, K, Pose::Identity()});
+  RaycastResult model;
+  map.raycast(K, Pose::Identity(), RaycastSettings{}, model);
+  DepthPyramid pyramid;
+  build_depth_pyramid(depth, K, 5, pyramid);
+  CpuIcpBackend icp;
+  IcpTracker tracker({}, icp);
+  const TrackingResult r = tracker.track(pyramid, model, Pose::Identity());
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.failure.find("ill-conditioned"), std::string::npos) << r.failure;
+  EXPECT_LT(r.condition, 1e-7);
+  EXPECT_GT(r.inlier_ratio, 0.8);  // it is the conditioning, not the matching, that fails
+  EXPECT_TRUE(is_valid_pose(r.T_W_C));
+}
+
+TEST(IcpTracker, NonFiniteInitialPoseFailsWithoutPropagatingNaN) {
+  Pose T_nan = Pose::Identity();
+  T_nan.translation().x() = std::nan("");
+  const test::SphereAndWall scene = two_spheres();
+  const PinholeIntrinsics K = intrinsics();
+  CpuMapBackend map(map_config());
+  const DepthImage depth = scene.render(K, Pose::Identity());
+  map.allocate({&depth, nullptr, K, Pose::Identity()});
+  map.integrate({&depth, nullptr, K, Pose::Identity()});
+  RaycastResult model;
+  map.raycast(K, Pose::Identity(), RaycastSettings{}, model);
+  DepthPyramid pyramid;
+  build_depth_pyramid(depth, K, 5, pyramid);
+  CpuIcpBackend icp;
+  IcpTracker tracker({}, icp);
+  const TrackingResult r = tracker.track(pyramid, model, T_nan);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.failure.find("not a valid pose"), std::string::npos) << r.failure;
+}
+
+TEST(IcpTracker, RobustKernelNamesRoundTrip) {
+  for (RobustKernel k : {RobustKernel::kNone, RobustKernel::kHuber, RobustKernel::kTukey})
+    EXPECT_EQ(parse_robust_kernel(robust_kernel_name(k)), k);
+  EXPECT_THROW(parse_robust_kernel("cauchy"), Error);
+}
+
 TEST(IcpTracker, FrameOfAnotherSceneFailsTheQualityCheck) {
   const test::SphereAndWall scene = two_spheres();
   const PinholeIntrinsics K = intrinsics();
@@ -99,7 +177,8 @@ TEST(IcpTracker, FrameOfAnotherSceneFailsTheQualityCheck) {
   IcpTracker tracker({}, icp);
   const TrackingResult r = tracker.track(pyramid, model, Pose::Identity());
   EXPECT_FALSE(r.ok);
-  EXPECT_FALSE(r.failure.empty());
+  EXPECT_NE(r.failure.find("inlier ratio"), std::string::npos) << r.failure;
+  EXPECT_LT(r.inlier_ratio, 0.15);
   EXPECT_TRUE(is_valid_pose(r.T_W_C));
 }
 
