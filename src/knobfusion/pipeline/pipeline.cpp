@@ -61,6 +61,7 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
   // The tracker checks its estimate already; this guards every path into the map.
   if (!is_valid_pose(result.T_W_C, 1e-4)) {
     result.tracked = false;
+    result.T_W_C = last_good_T_W_C_;
     return skip("the pose is not a valid rigid transform");
   }
   fuse_and_cast(depth, frame, result.T_W_C, result);
