@@ -98,6 +98,9 @@ void SettingFlags::add_to(CLI::App* app) {
              [](PipelineConfig& c, const float& v) { c.icp.depth_weight_far_m = v; });
   add<double>(icp, "--icp-termination", "a level ends when its step |xi| falls below this",
               d.icp.termination, [](PipelineConfig& c, const double& v) { c.icp.termination = v; });
+  add<double>(icp, "--icp-lm-lambda", "Levenberg-Marquardt damping at the start of a level",
+              d.icp.lm_initial_lambda,
+              [](PipelineConfig& c, const double& v) { c.icp.lm_initial_lambda = v; });
   add<double>(icp, "--motion-prior",
               "start ICP at the last pose moved on by this fraction of the last frame-to-frame "
               "motion (0 = last pose, 1 = constant velocity)",

@@ -119,7 +119,7 @@ TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult&
     const int iterations =
         config_.iterations[std::min<std::size_t>(level, config_.iterations.size() - 1)];
 
-    double lambda = 1.0, f_good = 1e30;
+    double lambda = config_.lm_initial_lambda, f_good = 1e30;
     long count_good = 0;
     Pose T = T_good;
     for (int it = 0; it < iterations; ++it) {
@@ -131,7 +131,8 @@ TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult&
       // mean by pushing points out of the gate.
       const double f = eq.weighted_sq_residual / static_cast<double>(eq.count);
       if (f > f_good || eq.count < count_good * 9 / 10) {
-        lambda *= 10.0;  // the last step raised the error: back to the good pose, damp more
+        // The last step raised the error: back to the good pose, damp more.
+        lambda = std::max(lambda * 10.0, 1e-4);
       } else {
         T_good = T;
         f_good = f;

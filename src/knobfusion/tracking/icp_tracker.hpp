@@ -34,6 +34,9 @@ struct IcpTrackerConfig {
   float depth_weight_near_m = 0.0f;
   float depth_weight_far_m = 0.0f;
   double termination = 1e-3;  // stop a level when |xi| falls below this
+  // Levenberg-Marquardt damping at the start of each level, divided by 10 after an accepted
+  // step and multiplied by 10 after a rejected one (InfiniTAM: 1); 0 starts as Gauss-Newton.
+  double lm_initial_lambda = 1.0;
   // Trust region: one iteration moves at most this far (frame-to-frame motion of a hand-held
   // camera is a few cm and degrees; a longer step is a badly constrained direction).
   double max_step_translation_m = 0.05;
