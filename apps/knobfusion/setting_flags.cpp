@@ -96,6 +96,11 @@ void SettingFlags::add_to(CLI::App* app) {
              "depth weight: zero weight at this depth (m; <= near: no depth weighting)",
              d.icp.depth_weight_far_m,
              [](PipelineConfig& c, const float& v) { c.icp.depth_weight_far_m = v; });
+  add<float>(icp, "--icp-noise-weight",
+             "weight by the inverse variance of Kinect depth noise, 1 up to this depth (m; 0 = "
+             "off)",
+             d.icp.noise_ref_depth_m,
+             [](PipelineConfig& c, const float& v) { c.icp.noise_ref_depth_m = v; });
   add<double>(icp, "--icp-termination", "a level ends when its step |xi| falls below this",
               d.icp.termination, [](PipelineConfig& c, const double& v) { c.icp.termination = v; });
   add<double>(icp, "--icp-lm-lambda", "Levenberg-Marquardt damping at the start of a level",

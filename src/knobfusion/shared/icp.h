@@ -75,7 +75,18 @@ typedef struct {
    * far <= near: off. */
   float depth_weight_near_m KF_ICP_OFF;
   float depth_weight_far_m KF_ICP_OFF;
+  /* Inverse-variance weight of the Kinect's axial noise, w *= min(1, (sigma(ref) / sigma(z))^2)
+   * with kf_kinect_axial_sigma; the reference depth ref (> 0) gets weight 1. 0: off. */
+  float noise_ref_depth_m KF_ICP_OFF;
 } kf_icp_params;
+
+/* Axial (depth) noise of a Kinect v1 reading at depth z, in metres (Nguyen, Izadi, Lovell,
+ * "Modeling Kinect Sensor Noise for Improved 3D Reconstruction and Tracking", 3DIMPVT 2012):
+ * sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2. */
+KF_FN float kf_kinect_axial_sigma(float z_m) {
+  const float d = z_m - 0.4f;
+  return 0.0012f + 0.0019f * d * d;
+}
 
 /* Huber weight of residual r (IRLS): 1 inside +-delta, delta / |r| outside; delta <= 0 turns
  * robust weighting off (InfiniTAM v2's plain least squares). */
@@ -104,6 +115,11 @@ KF_FN float kf_icp_point_weight(kf_icp_params params, float r, float depth_m) {
                     (params.depth_weight_far_m - params.depth_weight_near_m);
     const float d = 1.0f - KF_FMIN(KF_FMAX(s, 0.0f), 1.0f);
     w *= d * d;
+  }
+  if (params.noise_ref_depth_m > 0.0f) {
+    const float ratio =
+        kf_kinect_axial_sigma(params.noise_ref_depth_m) / kf_kinect_axial_sigma(depth_m);
+    w *= KF_FMIN(ratio * ratio, 1.0f);
   }
   return w;
 }

@@ -88,6 +88,7 @@ IcpPassSettings IcpTracker::pass_settings(int level, int levels) const {
   pass.params.robust_scale_m = lerp(config_.robust_fine_m, config_.robust_coarse_m);
   pass.params.depth_weight_near_m = config_.depth_weight_near_m;
   pass.params.depth_weight_far_m = config_.depth_weight_far_m;
+  pass.params.noise_ref_depth_m = config_.noise_ref_depth_m;
   pass.huber_delta_m = 0.f;  // the weights are folded into the point terms (shared/icp.h)
   pass.rotation_only = level >= levels - config_.rotation_only_levels;
   return pass;
@@ -152,6 +153,7 @@ TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult&
       IcpPassSettings plain = pass;
       plain.params.robust_kernel = KF_ICP_ROBUST_NONE;
       plain.params.depth_weight_far_m = plain.params.depth_weight_near_m;
+      plain.params.noise_ref_depth_m = 0.f;
       plain.rotation_only = false;
       eq_good = backend_.compute(data, T_good, plain);
     }

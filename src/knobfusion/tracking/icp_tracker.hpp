@@ -33,6 +33,8 @@ struct IcpTrackerConfig {
   // Depth weight (1 - (z - near) / (far - near))^2 (InfiniTAM v3); far <= near: off.
   float depth_weight_near_m = 0.0f;
   float depth_weight_far_m = 0.0f;
+  // Inverse-variance weight of the Kinect depth noise, 1 up to this depth (m); 0: off.
+  float noise_ref_depth_m = 0.0f;
   double termination = 1e-3;  // stop a level when |xi| falls below this
   // Levenberg-Marquardt damping at the start of each level, divided by 10 after an accepted
   // step and multiplied by 10 after a rejected one (InfiniTAM: 1); 0 starts as Gauss-Newton.
