@@ -148,6 +148,7 @@ TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult&
       if (xi.norm() < config_.termination) break;
     }
     if (level == 0) {
+      result.solve_matches = count_good;
       // Quality at the accepted estimate of the finest level, unweighted: the inlier ratio and
       // residual then mean the same whatever robust or depth weights the solve used.
       IcpPassSettings plain = pass;
@@ -180,6 +181,12 @@ void IcpTracker::check_quality(const NormalEquations& eq, long valid_pixels, con
   } else if (result.inlier_ratio < config_.min_inlier_ratio) {
     result.failure =
         fmt::format("inlier ratio {:.3f} < {:.3f}", result.inlier_ratio, config_.min_inlier_ratio);
+  } else if (static_cast<double>(result.solve_matches) <
+             config_.min_inlier_ratio * static_cast<double>(valid_pixels)) {
+    // The weights (depth, robust kernel) left too little to solve with: the estimate was not
+    // refined at the finest level, however well the frame happens to agree with the map.
+    result.failure =
+        fmt::format("only {} matches of nonzero weight in the finest solve", result.solve_matches);
   } else if (result.residual_rms_m > config_.max_residual_rms_m) {
     result.failure = fmt::format("residual rms {:.4f} m > {:.4f} m", result.residual_rms_m,
                                  config_.max_residual_rms_m);

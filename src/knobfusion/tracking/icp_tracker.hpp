@@ -58,6 +58,7 @@ struct TrackingResult {
   double inlier_ratio = 0;
   double residual_rms_m = 0;
   double condition = 0;
+  long solve_matches = 0;  // matches of nonzero weight in the accepted finest-level system
   int iterations = 0;
 };
 

@@ -101,6 +101,17 @@ TEST(IcpTracker, TukeyAndDepthWeightsConverge) {
   EXPECT_GT(r.inlier_ratio, 0.8);  // reported unweighted, whatever the solve's weights
 }
 
+TEST(IcpTracker, WeightsThatLeaveNothingToSolveWithFail) {
+  IcpTrackerConfig config;
+  config.depth_weight_near_m = 0.2f;
+  config.depth_weight_far_m = 1.0f;  // the whole scene lies beyond 1.2 m: every weight is 0
+  const TrackingResult r = track_motion(Pose::Identity(), motion(0.002, 0, 0, 0, 0, 0), config);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.failure.find("nonzero weight"), std::string::npos) << r.failure;
+  EXPECT_EQ(r.solve_matches, 0);
+  EXPECT_GT(r.inlier_ratio, 0.8);  // unweighted, the frame agrees with the map
+}
+
 TEST(IcpTracker, ResidualAboveTheLimitFails) {
   IcpTrackerConfig config;
   config.max_residual_rms_m = 1e-7;  // below what float geometry reaches

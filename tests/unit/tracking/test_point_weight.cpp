@@ -36,6 +36,18 @@ TEST(PointWeight, DepthWeightIsQuadraticBetweenNearAndFar) {
   EXPECT_FLOAT_EQ(kf_icp_point_weight(p, 0.04f, 2.0f), 0.25f * 0.25f);  // product
 }
 
+TEST(PointWeight, NoiseWeightIsTheInverseVarianceRatioAndNeverZero) {
+  EXPECT_NEAR(kf_kinect_axial_sigma(1.0f), 0.0012f + 0.0019f * 0.36f, 1e-7f);
+  kf_icp_params p{0.01f, -2.f, 1, 1};
+  p.noise_ref_depth_m = 1.0f;
+  EXPECT_FLOAT_EQ(kf_icp_point_weight(p, 0.0f, 0.6f), 1.0f);  // nearer than the reference
+  const float ratio = kf_kinect_axial_sigma(1.0f) / kf_kinect_axial_sigma(2.0f);
+  EXPECT_NEAR(kf_icp_point_weight(p, 0.0f, 2.0f), ratio * ratio, 1e-6f);
+  EXPECT_NEAR(kf_icp_point_weight(p, 0.0f, 2.0f), 0.0965f, 1e-3f);
+  EXPECT_GT(kf_icp_point_weight(p, 0.0f, 5.0f), 0.0f);
+  EXPECT_LT(kf_icp_point_weight(p, 0.0f, 3.0f), kf_icp_point_weight(p, 0.0f, 2.5f));
+}
+
 // A plane z = 1 (normal -z) seen by an 8x8 camera at the origin.
 struct PlaneModel {
   PinholeIntrinsics K{8, 8, 4.f, 4.f, 3.5f, 3.5f};
