@@ -19,10 +19,12 @@ struct IcpTrackerConfig {
   int rotation_only_levels = 3;  // the coarsest ones
   // Iterations per level, [0] = finest. Missing entries repeat the last one.
   std::vector<int> iterations = {4, 6, 8, 10, 10};
-  // Squared-distance gate, linear in the level from coarsest to finest (paper's defaults).
+  // Squared-distance gate, linear in the level from coarsest to finest. The paper's (and
+  // InfiniTAM v2's) 0.01 -> 0.002 m^2 lets 4.5 cm outliers into the finest level; a 1 cm gate
+  // there took fr1/xyz from 2.26 to 1.67 cm ATE (docs/tracking.md).
   float dist_sq_coarse_m2 = 0.01f;
-  float dist_sq_fine_m2 = 0.002f;
-  float max_normal_angle_deg = 180.f;  // >= 180: no normal gate
+  float dist_sq_fine_m2 = 0.0001f;
+  float max_normal_angle_deg = 45.f;  // >= 180: no normal gate
   bool interpolate_points = true;
   bool interpolate_normals = true;
   // Robust weights of the residuals (IRLS); the kernel's scale c is linear in the level like
@@ -34,7 +36,9 @@ struct IcpTrackerConfig {
   float depth_weight_near_m = 0.0f;
   float depth_weight_far_m = 0.0f;
   // Inverse-variance weight of the Kinect depth noise, 1 up to this depth (m); 0: off.
-  float noise_ref_depth_m = 0.0f;
+  // Far readings are noisier (sigma ~ z^2) and warped; down-weighting them is worth ~0.2 cm
+  // ATE on fr1/xyz at no cost.
+  float noise_ref_depth_m = 1.5f;
   double termination = 1e-3;  // stop a level when |xi| falls below this
   // Levenberg-Marquardt damping at the start of each level, divided by 10 after an accepted
   // step and multiplied by 10 after a rejected one (InfiniTAM: 1); 0 starts as Gauss-Newton.
