@@ -114,6 +114,10 @@ void SettingFlags::add_to(CLI::App* app) {
              [](PipelineConfig& c) { c.icp.interpolate_points = false; });
   add_switch(icp, "--icp-nearest-normals", "nearest (not bilinear) lookup of the model normals",
              [](PipelineConfig& c) { c.icp.interpolate_normals = false; });
+  add<float>(icp, "--quality-dist",
+             "squared distance gate (m^2) of the tracking-quality check's matches",
+             d.icp.quality_dist_sq_m2,
+             [](PipelineConfig& c, const float& v) { c.icp.quality_dist_sq_m2 = v; });
   add<double>(icp, "--min-inlier-ratio", "tracking fails below this fraction of matched pixels",
               d.icp.min_inlier_ratio,
               [](PipelineConfig& c, const double& v) { c.icp.min_inlier_ratio = v; });

@@ -19,8 +19,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(
     IcpTrackerConfig, num_levels, rotation_only_levels, iterations, dist_sq_coarse_m2,
     dist_sq_fine_m2, max_normal_angle_deg, interpolate_points, interpolate_normals, robust_kernel,
     robust_coarse_m, robust_fine_m, depth_weight_near_m, depth_weight_far_m, noise_ref_depth_m,
-    termination, lm_initial_lambda, max_step_translation_m, max_step_rotation_rad, min_inlier_ratio,
-    max_residual_rms_m, min_condition, max_translation_step_m, max_rotation_step_deg)
+    termination, lm_initial_lambda, max_step_translation_m, max_step_rotation_rad,
+    quality_dist_sq_m2, min_inlier_ratio, max_residual_rms_m, min_condition, max_translation_step_m,
+    max_rotation_step_deg)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(RaycastSettings, interpolate, refine, minmax,
                                                 max_depth_m)
 NLOHMANN_JSON_SERIALIZE_ENUM(PoseSource, {{PoseSource::kTracking, "tracking"},

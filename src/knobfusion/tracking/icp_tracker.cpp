@@ -94,75 +94,86 @@ IcpPassSettings IcpTracker::pass_settings(int level, int levels) const {
   return pass;
 }
 
+IcpPassSettings IcpTracker::quality_settings(const IcpPassSettings& finest) const {
+  IcpPassSettings plain = finest;
+  plain.params.dist_sq_threshold_m2 = config_.quality_dist_sq_m2;
+  plain.params.min_normal_cos = -2.f;
+  plain.params.robust_kernel = KF_ICP_ROBUST_NONE;
+  plain.params.depth_weight_far_m = plain.params.depth_weight_near_m;
+  plain.params.noise_ref_depth_m = 0.f;
+  plain.rotation_only = false;
+  return plain;
+}
+
+IcpLevelData IcpTracker::level_data(const DepthPyramid& frame, const RaycastResult& model,
+                                    int level) const {
+  const PyramidLevel& in = frame.levels[level];
+  IcpLevelData data;
+  data.depth_m = &in.depth_m;
+  data.normals_C = &in.normals_C;
+  data.K = in.K;
+  data.model_points_W = level == 0 ? &model.points_W : &model_points_[level];
+  data.model_normals_W = level == 0 ? &model.normals_W : &model_normals_[level];
+  data.K_model = level == 0 ? model.K : model.K.downsampled(1 << level);
+  data.T_W_V = model.T_W_C;
+  return data;
+}
+
+long IcpTracker::solve_level(const IcpLevelData& data, const IcpPassSettings& pass, int iterations,
+                             Pose& T_good, int& iterations_done) {
+  double lambda = config_.lm_initial_lambda, f_good = 1e30;
+  long count_good = 0;
+  NormalEquations eq_good;
+  Pose T = T_good;
+  for (int it = 0; it < iterations; ++it) {
+    ++iterations_done;
+    const NormalEquations eq = backend_.compute(data, T, pass);
+    if (eq.count < 6) break;
+    // InfiniTAM's cost, the mean residual over the matches; a step that loses a tenth of the
+    // matches counts as worse too, or a wild rotation at a coarse level could "improve" the
+    // mean by pushing points out of the gate.
+    const double f = eq.weighted_sq_residual / static_cast<double>(eq.count);
+    if (f > f_good || eq.count < count_good * 9 / 10) {
+      // The last step raised the error: back to the good pose, damp more.
+      lambda = std::max(lambda * 10.0, 1e-4);
+    } else {
+      T_good = T;
+      f_good = f;
+      count_good = eq.count;
+      eq_good = eq;
+      lambda /= 10.0;
+    }
+    Vector6d xi;
+    if (!solve_damped(eq_good, lambda, pass.rotation_only, xi)) break;
+    limit_step(xi, config_.max_step_translation_m, config_.max_step_rotation_rad);
+    T = orthonormalized(T_good * se3_exp(xi));  // camera-frame update (shared/icp.h)
+    if (xi.norm() < config_.termination) break;
+  }
+  return count_good;
+}
+
 TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult& model,
                                  const Pose& T_init) {
   TrackingResult result;
+  result.T_W_C = T_init;
   if (!is_valid_pose(T_init, 1e-4) || !is_valid_pose(model.T_W_C, 1e-4)) {
-    result.T_W_C = T_init;
     result.failure = "initial estimate or model view is not a valid pose";
     return result;
   }
   build_model_pyramid(model);
-  Pose T_good = T_init;
-  NormalEquations eq_good;
   const int levels = std::min<int>(config_.num_levels, static_cast<int>(frame.levels.size()));
   for (int level = levels - 1; level >= 0; --level) {
-    const PyramidLevel& in = frame.levels[level];
-    IcpLevelData data;
-    data.depth_m = &in.depth_m;
-    data.normals_C = &in.normals_C;
-    data.K = in.K;
-    data.model_points_W = level == 0 ? &model.points_W : &model_points_[level];
-    data.model_normals_W = level == 0 ? &model.normals_W : &model_normals_[level];
-    data.K_model = level == 0 ? model.K : model.K.downsampled(1 << level);
-    data.T_W_V = model.T_W_C;
-    const IcpPassSettings pass = pass_settings(level, levels);
     const int iterations =
         config_.iterations[std::min<std::size_t>(level, config_.iterations.size() - 1)];
-
-    double lambda = config_.lm_initial_lambda, f_good = 1e30;
-    long count_good = 0;
-    Pose T = T_good;
-    for (int it = 0; it < iterations; ++it) {
-      ++result.iterations;
-      const NormalEquations eq = backend_.compute(data, T, pass);
-      if (eq.count < 6) break;
-      // InfiniTAM's cost, the mean residual over the matches; a step that loses a tenth of the
-      // matches counts as worse too, or a wild rotation at a coarse level could "improve" the
-      // mean by pushing points out of the gate.
-      const double f = eq.weighted_sq_residual / static_cast<double>(eq.count);
-      if (f > f_good || eq.count < count_good * 9 / 10) {
-        // The last step raised the error: back to the good pose, damp more.
-        lambda = std::max(lambda * 10.0, 1e-4);
-      } else {
-        T_good = T;
-        f_good = f;
-        count_good = eq.count;
-        eq_good = eq;
-        lambda /= 10.0;
-      }
-      Vector6d xi;
-      if (!solve_damped(eq_good, lambda, pass.rotation_only, xi)) break;
-      limit_step(xi, config_.max_step_translation_m, config_.max_step_rotation_rad);
-      T = orthonormalized(T_good * se3_exp(xi));  // camera-frame update (shared/icp.h)
-      if (xi.norm() < config_.termination) break;
-    }
-    if (level == 0) {
-      result.solve_matches = count_good;
-      // Quality at the accepted estimate of the finest level, unweighted: the inlier ratio and
-      // residual then mean the same whatever robust or depth weights the solve used.
-      IcpPassSettings plain = pass;
-      plain.params.robust_kernel = KF_ICP_ROBUST_NONE;
-      plain.params.depth_weight_far_m = plain.params.depth_weight_near_m;
-      plain.params.noise_ref_depth_m = 0.f;
-      plain.rotation_only = false;
-      eq_good = backend_.compute(data, T_good, plain);
-    }
+    result.solve_matches =
+        solve_level(level_data(frame, model, level), pass_settings(level, levels), iterations,
+                    result.T_W_C, result.iterations);
   }
-  result.T_W_C = T_good;
+  const NormalEquations quality = backend_.compute(level_data(frame, model, 0), result.T_W_C,
+                                                   quality_settings(pass_settings(0, levels)));
   long valid = 0;
   for (float d : frame.levels[0].depth_m.pixels()) valid += d > 0;
-  check_quality(eq_good, valid, T_init, result);
+  check_quality(quality, valid, T_init, result);
   return result;
 }
 

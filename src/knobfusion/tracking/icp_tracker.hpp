@@ -47,7 +47,11 @@ struct IcpTrackerConfig {
   // camera is a few cm and degrees; a longer step is a badly constrained direction).
   double max_step_translation_m = 0.05;
   double max_step_rotation_rad = 0.05;
-  // Quality gates: a frame that fails one is reported and not fused.
+  // Quality gates: a frame that fails one is reported and not fused. They are evaluated at
+  // the final estimate with unweighted terms, no normal gate and this distance gate (the
+  // paper's finest one, looser than the solve's: Kinect noise at 3-4 m exceeds 1 cm, and
+  // whether a frame agrees with the map should not depend on how tightly the solve gates).
+  float quality_dist_sq_m2 = 0.002f;
   double min_inlier_ratio = 0.15;
   double max_residual_rms_m = 0.03;
   double min_condition = 1e-7;  // smallest / largest eigenvalue of the 6x6 system
@@ -78,6 +82,13 @@ class IcpTracker {
  private:
   void build_model_pyramid(const RaycastResult& model);
   IcpPassSettings pass_settings(int level, int levels) const;
+  // The settings of the quality check's pass at the final estimate (see quality_dist_sq_m2).
+  IcpPassSettings quality_settings(const IcpPassSettings& finest) const;
+  IcpLevelData level_data(const DepthPyramid& frame, const RaycastResult& model, int level) const;
+  // Levenberg-Marquardt at one level from T_good, which ends at the last accepted estimate;
+  // returns the match count of the accepted system (0 when none was accepted).
+  long solve_level(const IcpLevelData& data, const IcpPassSettings& pass, int iterations,
+                   Pose& T_good, int& iterations_done);
   void check_quality(const NormalEquations& eq, long valid_pixels, const Pose& T_init,
                      TrackingResult& result) const;
 
