@@ -8,11 +8,31 @@
 #include <atomic>
 #include <cmath>
 
+#include "knobfusion/core/error.hpp"
+
 namespace kf {
 
 IcpTracker::IcpTracker(IcpTrackerConfig config, IcpBackend& backend)
     : config_(std::move(config)), backend_(backend) {
   if (config_.iterations.empty()) config_.iterations = {1};
+}
+
+std::string robust_kernel_name(RobustKernel kernel) {
+  switch (kernel) {
+    case RobustKernel::kHuber:
+      return "huber";
+    case RobustKernel::kTukey:
+      return "tukey";
+    case RobustKernel::kNone:
+      break;
+  }
+  return "none";
+}
+
+RobustKernel parse_robust_kernel(const std::string& name) {
+  for (RobustKernel k : {RobustKernel::kNone, RobustKernel::kHuber, RobustKernel::kTukey})
+    if (robust_kernel_name(k) == name) return k;
+  throw Error(fmt::format("unknown robust kernel '{}' (expected none, huber or tukey)", name));
 }
 
 void limit_step(Vector6d& xi, double max_translation_m, double max_rotation_rad) {
@@ -51,77 +71,116 @@ void IcpTracker::build_model_pyramid(const RaycastResult& model) {
   }
 }
 
-TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult& model,
-                                 const Pose& T_init) {
-  build_model_pyramid(model);
-  TrackingResult result;
-  Pose T_good = T_init;
-  NormalEquations eq_good;
-  const int levels = std::min<int>(config_.num_levels, static_cast<int>(frame.levels.size()));
-  const float cos_gate =
+IcpPassSettings IcpTracker::pass_settings(int level, int levels) const {
+  // s = 1 at the coarsest level, 0 at the finest: gate and kernel scale shrink towards level 0.
+  const float s = levels > 1 ? static_cast<float>(level) / static_cast<float>(levels - 1) : 0.f;
+  const auto lerp = [s](float fine, float coarse) { return fine + s * (coarse - fine); };
+  IcpPassSettings pass;
+  pass.params.dist_sq_threshold_m2 = lerp(config_.dist_sq_fine_m2, config_.dist_sq_coarse_m2);
+  pass.params.min_normal_cos =
       config_.max_normal_angle_deg >= 180.f
           ? -2.f
           : std::cos(config_.max_normal_angle_deg * static_cast<float>(M_PI) / 180.f);
+  pass.params.interpolate_points = config_.interpolate_points ? 1 : 0;
+  pass.params.interpolate_normals = config_.interpolate_normals ? 1 : 0;
+  pass.params.robust_kernel = config_.robust_kernel == RobustKernel::kHuber   ? KF_ICP_ROBUST_HUBER
+                              : config_.robust_kernel == RobustKernel::kTukey ? KF_ICP_ROBUST_TUKEY
+                                                                              : KF_ICP_ROBUST_NONE;
+  pass.params.robust_scale_m = lerp(config_.robust_fine_m, config_.robust_coarse_m);
+  pass.params.depth_weight_near_m = config_.depth_weight_near_m;
+  pass.params.depth_weight_far_m = config_.depth_weight_far_m;
+  pass.params.noise_ref_depth_m = config_.noise_ref_depth_m;
+  pass.huber_delta_m = 0.f;  // the weights are folded into the point terms (shared/icp.h)
+  pass.rotation_only = level >= levels - config_.rotation_only_levels;
+  return pass;
+}
+
+IcpPassSettings IcpTracker::quality_settings(const IcpPassSettings& finest) const {
+  IcpPassSettings plain = finest;
+  plain.params.dist_sq_threshold_m2 = config_.quality_dist_sq_m2;
+  plain.params.min_normal_cos = -2.f;
+  plain.params.robust_kernel = KF_ICP_ROBUST_NONE;
+  plain.params.depth_weight_far_m = plain.params.depth_weight_near_m;
+  plain.params.noise_ref_depth_m = 0.f;
+  plain.rotation_only = false;
+  return plain;
+}
+
+IcpLevelData IcpTracker::level_data(const DepthPyramid& frame, const RaycastResult& model,
+                                    int level) const {
+  const PyramidLevel& in = frame.levels[level];
+  IcpLevelData data;
+  data.depth_m = &in.depth_m;
+  data.normals_C = &in.normals_C;
+  data.K = in.K;
+  data.model_points_W = level == 0 ? &model.points_W : &model_points_[level];
+  data.model_normals_W = level == 0 ? &model.normals_W : &model_normals_[level];
+  data.K_model = level == 0 ? model.K : model.K.downsampled(1 << level);
+  data.T_W_V = model.T_W_C;
+  // New images for this level and frame: device backends upload once, not per iteration.
+  static std::atomic<std::uint64_t> next_version{1};
+  data.data_version = next_version++;
+  return data;
+}
+
+long IcpTracker::solve_level(const IcpLevelData& data, const IcpPassSettings& pass, int iterations,
+                             Pose& T_good, int& iterations_done) {
+  double lambda = config_.lm_initial_lambda, f_good = 1e30;
+  long count_good = 0;
+  NormalEquations eq_good;
+  Pose T = T_good;
+  for (int it = 0; it < iterations; ++it) {
+    ++iterations_done;
+    const NormalEquations eq = backend_.compute(data, T, pass);
+    if (eq.count < 6) break;
+    // InfiniTAM's cost, the mean residual over the matches; a step that loses a tenth of the
+    // matches counts as worse too, or a wild rotation at a coarse level could "improve" the
+    // mean by pushing points out of the gate.
+    const double f = eq.weighted_sq_residual / static_cast<double>(eq.count);
+    if (f > f_good || eq.count < count_good * 9 / 10) {
+      // The last step raised the error: back to the good pose, damp more.
+      lambda = std::max(lambda * 10.0, 1e-4);
+    } else {
+      T_good = T;
+      f_good = f;
+      count_good = eq.count;
+      eq_good = eq;
+      lambda /= 10.0;
+    }
+    Vector6d xi;
+    if (!solve_damped(eq_good, lambda, pass.rotation_only, xi)) break;
+    limit_step(xi, config_.max_step_translation_m, config_.max_step_rotation_rad);
+    T = orthonormalized(T_good * se3_exp(xi));  // camera-frame update (shared/icp.h)
+    if (xi.norm() < config_.termination) break;
+  }
+  return count_good;
+}
+
+TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult& model,
+                                 const Pose& T_init) {
+  TrackingResult result;
+  result.T_W_C = T_init;
+  if (!is_valid_pose(T_init, 1e-4) || !is_valid_pose(model.T_W_C, 1e-4)) {
+    result.failure = "initial estimate or model view is not a valid pose";
+    return result;
+  }
+  build_model_pyramid(model);
+  const int levels = std::min<int>(config_.num_levels, static_cast<int>(frame.levels.size()));
+  IcpLevelData finest;
   for (int level = levels - 1; level >= 0; --level) {
-    const PyramidLevel& in = frame.levels[level];
-    IcpLevelData data;
-    data.depth_m = &in.depth_m;
-    data.normals_C = &in.normals_C;
-    data.K = in.K;
-    data.model_points_W = level == 0 ? &model.points_W : &model_points_[level];
-    data.model_normals_W = level == 0 ? &model.normals_W : &model_normals_[level];
-    data.K_model = level == 0 ? model.K : model.K.downsampled(1 << level);
-    data.T_W_V = model.T_W_C;
-    // New images for this level and frame: device backends upload once, not per iteration.
-    static std::atomic<std::uint64_t> next_version{1};
-    data.data_version = next_version++;
-    IcpPassSettings pass;
-    const float s = levels > 1 ? static_cast<float>(level) / static_cast<float>(levels - 1) : 0.f;
-    pass.params.dist_sq_threshold_m2 =
-        config_.dist_sq_fine_m2 + s * (config_.dist_sq_coarse_m2 - config_.dist_sq_fine_m2);
-    pass.params.min_normal_cos = cos_gate;
-    pass.params.interpolate_points = config_.interpolate_points ? 1 : 0;
-    pass.params.interpolate_normals = config_.interpolate_normals ? 1 : 0;
-    pass.huber_delta_m = config_.huber_delta_m;
-    pass.rotation_only = level >= levels - config_.rotation_only_levels;
     const int iterations =
         config_.iterations[std::min<std::size_t>(level, config_.iterations.size() - 1)];
-
-    double lambda = 1.0, f_good = 1e30;
-    long count_good = 0;
-    Pose T = T_good;
-    for (int it = 0; it < iterations; ++it) {
-      ++result.iterations;
-      const NormalEquations eq = backend_.compute(data, T, pass);
-      if (eq.count < 6) break;
-      // InfiniTAM's cost, the mean residual over the matches; a step that loses a tenth of the
-      // matches counts as worse too, or a wild rotation at a coarse level could "improve" the
-      // mean by pushing points out of the gate.
-      const double f = eq.weighted_sq_residual / static_cast<double>(eq.count);
-      if (f > f_good || eq.count < count_good * 9 / 10) {
-        lambda *= 10.0;  // the last step raised the error: back to the good pose, damp more
-      } else {
-        T_good = T;
-        f_good = f;
-        count_good = eq.count;
-        eq_good = eq;
-        lambda /= 10.0;
-      }
-      Vector6d xi;
-      if (!solve_damped(eq_good, lambda, pass.rotation_only, xi)) break;
-      limit_step(xi, config_.max_step_translation_m, config_.max_step_rotation_rad);
-      T = orthonormalized(T_good * se3_exp(xi));  // camera-frame update (shared/icp.h)
-      if (xi.norm() < config_.termination) break;
-    }
-    if (level == 0) {
-      // Quality at the accepted estimate of the finest level.
-      eq_good = backend_.compute(data, T_good, pass);
-    }
+    const IcpLevelData data = level_data(frame, model, level);
+    result.solve_matches = solve_level(data, pass_settings(level, levels), iterations, result.T_W_C,
+                                       result.iterations);
+    if (level == 0) finest = data;
   }
-  result.T_W_C = T_good;
+  // The quality pass reuses the finest level's images (same data_version: no new upload).
+  const NormalEquations quality =
+      backend_.compute(finest, result.T_W_C, quality_settings(pass_settings(0, levels)));
   long valid = 0;
   for (float d : frame.levels[0].depth_m.pixels()) valid += d > 0;
-  check_quality(eq_good, valid, T_init, result);
+  check_quality(quality, valid, T_init, result);
   return result;
 }
 
@@ -140,6 +199,12 @@ void IcpTracker::check_quality(const NormalEquations& eq, long valid_pixels, con
   } else if (result.inlier_ratio < config_.min_inlier_ratio) {
     result.failure =
         fmt::format("inlier ratio {:.3f} < {:.3f}", result.inlier_ratio, config_.min_inlier_ratio);
+  } else if (static_cast<double>(result.solve_matches) <
+             config_.min_inlier_ratio * static_cast<double>(valid_pixels)) {
+    // The weights (depth, robust kernel) left too little to solve with: the estimate was not
+    // refined at the finest level, however well the frame happens to agree with the map.
+    result.failure =
+        fmt::format("only {} matches of nonzero weight in the finest solve", result.solve_matches);
   } else if (result.residual_rms_m > config_.max_residual_rms_m) {
     result.failure = fmt::format("residual rms {:.4f} m > {:.4f} m", result.residual_rms_m,
                                  config_.max_residual_rms_m);

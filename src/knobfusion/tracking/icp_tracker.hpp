@@ -12,24 +12,46 @@
 
 namespace kf {
 
+enum class RobustKernel { kNone, kHuber, kTukey };
+
 struct IcpTrackerConfig {
   int num_levels = 5;
   int rotation_only_levels = 3;  // the coarsest ones
   // Iterations per level, [0] = finest. Missing entries repeat the last one.
   std::vector<int> iterations = {4, 6, 8, 10, 10};
-  // Squared-distance gate, linear in the level from coarsest to finest (paper's defaults).
+  // Squared-distance gate, linear in the level from coarsest to finest. The paper's (and
+  // InfiniTAM v2's) 0.01 -> 0.002 m^2 lets 4.5 cm outliers into the finest level; a 1 cm gate
+  // there took fr1/xyz from 2.26 to 1.67 cm ATE (docs/tracking.md).
   float dist_sq_coarse_m2 = 0.01f;
-  float dist_sq_fine_m2 = 0.002f;
-  float max_normal_angle_deg = 180.f;  // >= 180: no normal gate
+  float dist_sq_fine_m2 = 0.0001f;
+  float max_normal_angle_deg = 45.f;  // >= 180: no normal gate
   bool interpolate_points = true;
   bool interpolate_normals = true;
-  float huber_delta_m = 0.0f;  // <= 0: plain least squares (InfiniTAM v2)
-  double termination = 1e-3;   // stop a level when |xi| falls below this
+  // Robust weights of the residuals (IRLS); the kernel's scale c is linear in the level like
+  // the distance gate. kNone: plain least squares (InfiniTAM v2).
+  RobustKernel robust_kernel = RobustKernel::kNone;
+  float robust_coarse_m = 0.05f;
+  float robust_fine_m = 0.01f;
+  // Depth weight (1 - (z - near) / (far - near))^2 (InfiniTAM v3); far <= near: off.
+  float depth_weight_near_m = 0.0f;
+  float depth_weight_far_m = 0.0f;
+  // Inverse-variance weight of the Kinect depth noise, 1 up to this depth (m); 0: off.
+  // Far readings are noisier (sigma ~ z^2) and warped; down-weighting them is worth ~0.2 cm
+  // ATE on fr1/xyz at no cost.
+  float noise_ref_depth_m = 1.5f;
+  double termination = 1e-3;  // stop a level when |xi| falls below this
+  // Levenberg-Marquardt damping at the start of each level, divided by 10 after an accepted
+  // step and multiplied by 10 after a rejected one (InfiniTAM: 1); 0 starts as Gauss-Newton.
+  double lm_initial_lambda = 1.0;
   // Trust region: one iteration moves at most this far (frame-to-frame motion of a hand-held
   // camera is a few cm and degrees; a longer step is a badly constrained direction).
   double max_step_translation_m = 0.05;
   double max_step_rotation_rad = 0.05;
-  // Quality gates: a frame that fails one is reported and not fused.
+  // Quality gates: a frame that fails one is reported and not fused. They are evaluated at
+  // the final estimate with unweighted terms, no normal gate and this distance gate (the
+  // paper's finest one, looser than the solve's: Kinect noise at 3-4 m exceeds 1 cm, and
+  // whether a frame agrees with the map should not depend on how tightly the solve gates).
+  float quality_dist_sq_m2 = 0.002f;
   double min_inlier_ratio = 0.15;
   double max_residual_rms_m = 0.03;
   double min_condition = 1e-7;  // smallest / largest eigenvalue of the 6x6 system
@@ -44,6 +66,7 @@ struct TrackingResult {
   double inlier_ratio = 0;
   double residual_rms_m = 0;
   double condition = 0;
+  long solve_matches = 0;  // matches of nonzero weight in the accepted finest-level system
   int iterations = 0;
 };
 
@@ -58,6 +81,14 @@ class IcpTracker {
 
  private:
   void build_model_pyramid(const RaycastResult& model);
+  IcpPassSettings pass_settings(int level, int levels) const;
+  // The settings of the quality check's pass at the final estimate (see quality_dist_sq_m2).
+  IcpPassSettings quality_settings(const IcpPassSettings& finest) const;
+  IcpLevelData level_data(const DepthPyramid& frame, const RaycastResult& model, int level) const;
+  // Levenberg-Marquardt at one level from T_good, which ends at the last accepted estimate;
+  // returns the match count of the accepted system (0 when none was accepted).
+  long solve_level(const IcpLevelData& data, const IcpPassSettings& pass, int iterations,
+                   Pose& T_good, int& iterations_done);
   void check_quality(const NormalEquations& eq, long valid_pixels, const Pose& T_init,
                      TrackingResult& result) const;
 
@@ -65,6 +96,10 @@ class IcpTracker {
   IcpBackend& backend_;
   std::vector<Image<Float4>> model_points_, model_normals_;  // per level; [0] aliases input
 };
+
+// "none", "huber", "tukey" (the CLI's and the JSON's names); parse throws kf::Error otherwise.
+std::string robust_kernel_name(RobustKernel kernel);
+RobustKernel parse_robust_kernel(const std::string& name);
 
 // Solves (H + lambda diag(H)) xi = -g over all 6 DoF or the rotation block only; returns false
 // when the system is singular.

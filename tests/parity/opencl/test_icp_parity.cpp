@@ -85,6 +85,14 @@ TEST_P(IcpParity, NormalEquationsMatchTheCpuBackend) {
         pass.params.interpolate_points = knobs.get("point_interpolation");
         pass.params.interpolate_normals = knobs.get("normal_interpolation");
         pass.huber_delta_m = 0.01f;
+        if (level == 2) {  // the tracker's own weights, folded into the point terms instead
+          pass.huber_delta_m = 0.f;
+          pass.params.robust_kernel = KF_ICP_ROBUST_TUKEY;
+          pass.params.robust_scale_m = 0.02f;
+          pass.params.depth_weight_near_m = 0.5f;
+          pass.params.depth_weight_far_m = 4.f;
+          pass.params.noise_ref_depth_m = 1.5f;
+        }
         pass.rotation_only = rotation_only;
         const IcpLevelData data = level_data(c, level, version++);
         const NormalEquations a = cpu.compute(data, c.T_estimate, pass);

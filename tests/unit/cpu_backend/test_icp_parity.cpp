@@ -55,6 +55,18 @@ std::vector<IcpPassSettings> all_passes() {
         s.huber_delta_m = points ? 0.0f : 0.004f;
         out.push_back(s);
       }
+  // The tracker's point weights (robust kernels, depth and Kinect-noise weights, folded into
+  // the terms by shared/icp.h).
+  for (int robust : {KF_ICP_ROBUST_HUBER, KF_ICP_ROBUST_TUKEY}) {
+    IcpPassSettings s;
+    s.params = kf_icp_params{0.002f, 0.9f, 1, robust == KF_ICP_ROBUST_TUKEY};
+    s.params.robust_kernel = robust;
+    s.params.robust_scale_m = 0.003f;
+    s.params.noise_ref_depth_m = robust == KF_ICP_ROBUST_HUBER ? 1.0f : 0.f;
+    s.params.depth_weight_near_m = 0.5f;
+    s.params.depth_weight_far_m = robust == KF_ICP_ROBUST_TUKEY ? 3.0f : 0.f;
+    out.push_back(s);
+  }
   return out;
 }
 

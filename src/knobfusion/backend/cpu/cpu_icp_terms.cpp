@@ -9,6 +9,8 @@
 // positive wherever those intrinsics are inlined).
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
+
+#include <cmath>
 #endif
 
 namespace kf {
@@ -173,6 +175,29 @@ V3 sample(Mask* m, const kf_float4* map, int width, __m512 u, __m512 v, bool bil
   return {out[0], out[1], out[2]};
 }
 
+bool has_point_weights(const kf_icp_params& params) {
+  return params.robust_kernel != KF_ICP_ROBUST_NONE ||
+         params.depth_weight_far_m > params.depth_weight_near_m || params.noise_ref_depth_m > 0.f;
+}
+
+// The weights of kf_icp_point_weight, folded in as kf_icp_point_term does (sqrt(w) J,
+// sqrt(w) r; a match of weight 0 is dropped), lane by lane on the compressed terms so that
+// the vector path gives the scalar path's terms.
+void fold_point_weights(const kf_icp_params& params, const float* d_row, IcpRowTerms& out) {
+  int kept = 0;
+  for (int k = 0; k < out.count; ++k) {
+    const float w = kf_icp_point_weight(params, out.r[k], d_row[out.x[k]]);
+    if (w <= 0.f) continue;
+    const float s = w < 1.f ? std::sqrt(w) : 1.f;
+    out.x[kept] = out.x[k];
+    for (auto& j : out.J) j[kept] = j[k] * s;
+    out.r[kept] = out.r[k] * s;
+    out.w[kept] = out.w[k];
+    ++kept;
+  }
+  out.count = kept;
+}
+
 }  // namespace
 
 void IcpTermContext::row_terms(int y, IcpRowTerms& out) const {
@@ -264,6 +289,7 @@ void IcpTermContext::row_terms(int y, IcpRowTerms& out) const {
     _mm512_mask_compressstoreu_ps(out.w.data() + k, keep, w);
     out.count += __builtin_popcount(keep);
   }
+  if (has_point_weights(params)) fold_point_weights(params, d_row, out);
   pad(out);
 }
 
