@@ -9,6 +9,7 @@ void add_commands(CLI::App& app) {
   add_version_info_command(app);
   add_eval_command(app);
   add_analyze_command(app);
+  add_dse_command(app);
   add_serve_command(app);
   add_stream_command(app);
 }

@@ -13,6 +13,7 @@ void add_knobs_command(CLI::App& app);
 void add_devices_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_analyze_command(CLI::App& app);
+void add_dse_command(CLI::App& app);
 void add_serve_command(CLI::App& app);
 void add_stream_command(CLI::App& app);
 

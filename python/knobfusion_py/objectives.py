@@ -1,6 +1,8 @@
 """Which columns the analysis optimises: kernel time, throughput, resource figure, accuracy.
 
-Kernel time: our rows carry kernel_ms (device time of the kernel under test). The paper's rows
+Kernel time: our rows carry kernel_ms_median and kernel_ms (device time of the kernel under
+test per frame: median and mean); the median is preferred, since on a shared machine a few
+frames slowed by other load move the mean but not the median. The paper's rows
 only have per-stage timers, so the kernel's stage stands in for it:
 - depth_fusion: Fusion_integrate. Fusion = Fusion_allocate (block allocation, which stayed on
   the CPU, ~84 ms in every design) + Fusion_integrate (the FPGA kernel).
@@ -34,7 +36,8 @@ TOTAL_TIME = "Total_time"
 LOGIC_CAPACITY_ALMS = {"de1": 32070, "de5": 234720}
 
 # Resource figure to plot and model, in order of preference: the FPGA's fitted logic, else the
-# OpenCL kernel's memory footprint.
+# OpenCL kernel's memory footprint, else its program size; the first that varies over the
+# designs wins (PoCL reports one constant private size, 1024 bytes, for every kernel).
 RESOURCE_PREFERENCE = ("logic", "cl_private_mem_bytes", "cl_local_mem_bytes", "cl_binary_bytes")
 
 
@@ -44,8 +47,9 @@ def _has_values(df: pd.DataFrame, column: str) -> bool:
 
 def kernel_time_column(df: pd.DataFrame, kernel: str) -> str:
     """The time column that measures `kernel` in these rows."""
-    if _has_values(df, "kernel_ms"):
-        return "kernel_ms"
+    for ours in ("kernel_ms_median", "kernel_ms"):
+        if _has_values(df, ours):
+            return ours
     stage = PAPER_STAGE_OF_KERNEL.get(kernel)
     if stage and _has_values(df, stage):
         return stage
@@ -57,7 +61,9 @@ def kernel_time_column(df: pd.DataFrame, kernel: str) -> str:
 
 
 def resource_column(df: pd.DataFrame) -> str | None:
-    return next((c for c in RESOURCE_PREFERENCE if _has_values(df, c)), None)
+    present = [c for c in RESOURCE_PREFERENCE if _has_values(df, c)]
+    varying = [c for c in present if pd.to_numeric(df[c]).dropna().nunique() > 1]
+    return next(iter(varying or present), None)
 
 
 def usable(df: pd.DataFrame, *columns: str) -> pd.Series:

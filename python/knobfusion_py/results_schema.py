@@ -23,6 +23,9 @@ times      mean milliseconds per frame of each pipeline stage, named as in the p
            test alone (OpenCL profiling events), which is what our DSE optimises
 quality    ate: TUM absolute trajectory error (RMSE, metres) over the benchmark's frames
 outcome    status (STATUSES), error (free text; why it failed)
+dse run    ours only (knobfusion dse): the study, space file, canonical knob set and worker of
+           the row, per-stage wall-clock medians over frames (stage_*_ms_median), the kernel's
+           launches and median per launch, end-to-end speed and the evaluation's own time
 
 Storage: CSV with these headers (plus the knob columns; absent optional columns read as
 empty), or an SQLite table named SQLITE_TABLE with the same column names and the SQL types of
@@ -124,7 +127,9 @@ STAGE_TIME_COLUMNS = _cols(
 
 KERNEL_TIME_COLUMNS = (
     _cols("REAL", "ms", ("kernel_ms", "mean device time per frame of the kernel under test"),
-          ("kernel_ms_median", "median of the same"), ("kernel_ms_std", "its standard deviation"),
+          ("kernel_ms_median", "median per frame of the same (ICP, launched "
+                                                "many times a frame: median launch x launches "
+                                                "per frame)"), ("kernel_ms_std", "its standard deviation"),
           ("standalone_ms", "the paper's standalone kernel timer (its 'time' columns)"))
     + _cols("INTEGER", "frames", ("frames", "frames the times are averaged over"))
 )
@@ -136,9 +141,29 @@ OUTCOME_COLUMNS = (
     Column("error", "TEXT", "", "why the design failed (compiler or runtime message)"),
 )
 
+# Our pipeline's stages (knobfusion run's report.json "stages"), as wall-clock medians.
+DSE_STAGES = ("preprocess", "track", "allocate", "fuse", "raycast", "combined", "frame")
+
+DSE_COLUMNS = (
+    _cols("TEXT", "", ("study", "the DSE study the row was measured in"),
+          ("space", "the design-space file (dse/spaces/<space>.json)"),
+          ("design", "canonical knob set, as `knobfusion knobs validate` prints it; ID_x is "
+                     "its FNV-1a hash"),
+          ("worker", "the DSE worker that measured it"),
+          ("pocl_cache", "cold (POCL_KERNEL_CACHE=0: honest build times) or warm"))
+    + tuple(Column(f"stage_{s}_ms_median", "REAL", "ms", f"median wall time of the {s} stage")
+            for s in DSE_STAGES)
+    + _cols("INTEGER", "", ("kernel_launches", "launches of the kernel under test"),
+            ("tracking_failures", "frames whose tracking failed"))
+    + _cols("REAL", "ms", ("kernel_launch_ms_median", "median device time per launch"))
+    + _cols("REAL", "Hz", ("fps_end_to_end", "frames per second over the whole run"))
+    + _cols("REAL", "s", ("wall_s", "the run's wall time (report speed.wall_s)"),
+            ("eval_s", "the whole evaluation: process start, build, run, report"))
+)
+
 COLUMNS: tuple[Column, ...] = (
     IDENTITY_COLUMNS + PAPER_RESOURCE_COLUMNS + CL_RESOURCE_COLUMNS + STAGE_TIME_COLUMNS
-    + KERNEL_TIME_COLUMNS + QUALITY_COLUMNS + OUTCOME_COLUMNS
+    + KERNEL_TIME_COLUMNS + QUALITY_COLUMNS + OUTCOME_COLUMNS + DSE_COLUMNS
 )
 COLUMN_BY_NAME = {c.name: c for c in COLUMNS}
 REQUIRED_COLUMNS = ("ID_x", "kernel", "status")  # the least one of our result files must hold

@@ -1,0 +1,6 @@
+"""`python -m knobfusion_py.dse ...`: see cli.py."""
+import sys
+
+from .cli import main
+
+sys.exit(main())

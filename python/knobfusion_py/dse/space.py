@@ -1,0 +1,246 @@
+"""Design spaces as files (dse/spaces/*.json): a kernel's knobs with their value lists, the
+rules that make a combination invalid, and what the space is for (its target).
+
+A rule reads "when every knob in `when` takes one of the listed values, every knob in
+`require` must take one of its listed values" (values or their labels). That is enough for
+every rule of docs/knobs.md and of the binary (a rule is a set of forbidden partial
+assignments), stays readable, and evaluates over a whole enumeration at once with numpy.
+
+A knob with one value is held fixed (FPGA-only knobs on a CPU, say). A knob with
+"binary": false exists only in the paper's space (e.g. its ICP PipeDepth) and is not passed to
+the binary. The design's canonical string is what `knobfusion knobs validate` prints,
+"kernel:knob=label,..." over the binary knobs in file order (the binary's order), and its hash
+is the binary's FNV-1a 64 of that string; paper-only knobs are appended after a ';'.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+
+from .. import results_schema as rs
+
+# The binary's kernel names (knobfusion knobs list) per results_schema kernel.
+BINARY_KERNEL = {"depth_fusion": "fusion", "raycasting": "raycast", "combined": "combined",
+                 "icp": "icp", "baseline": ""}
+MAX_ENUMERATION = 5_000_000  # combinations a space may have to be enumerated in memory
+
+
+class SpaceError(ValueError):
+    """A space file that cannot be used; names the file and the field."""
+
+    def __init__(self, path, what: str):
+        super().__init__(f"{path}: {what}")
+
+
+@dataclass(frozen=True)
+class Knob:
+    name: str
+    values: tuple[int, ...]
+    labels: tuple[str, ...] = ()
+    paper_name: str = ""
+    csv_column: str = ""
+    binary: bool = True
+    help: str = ""
+
+    @property
+    def column(self) -> str:
+        """Its results column: the paper's CSV column where it has one."""
+        return self.csv_column or rs.KNOB_PREFIX + self.name
+
+    def text(self, value: int) -> str:
+        i = self.values.index(value)
+        return self.labels[i] if i < len(self.labels) else str(value)
+
+    def parse(self, text) -> int:
+        if isinstance(text, (int, np.integer)) and int(text) in self.values:
+            return int(text)
+        if isinstance(text, str):
+            if text in self.labels:
+                return self.values[self.labels.index(text)]
+            if text.lstrip("-").isdigit() and int(text) in self.values:
+                return int(text)
+        allowed = ", ".join(self.text(v) for v in self.values)
+        raise ValueError(f"knob {self.name}: {text!r} is not one of {allowed}")
+
+
+@dataclass(frozen=True)
+class Rule:
+    id: str
+    text: str
+    when: dict[str, tuple[int, ...]]
+    require: dict[str, tuple[int, ...]]
+    source: str = "ours"  # "ours": a rule of the binary; "paper": an extra one of its space
+    holds_trivially: str = ""  # why the space's value lists cannot break it (then not evaluated)
+
+    def holds(self, columns: dict[str, np.ndarray]) -> np.ndarray:
+        """Per design (rows of the value columns), whether the rule holds."""
+        n = len(next(iter(columns.values())))
+        if self.holds_trivially:
+            return np.ones(n, dtype=bool)
+        applies = np.ones(n, dtype=bool)
+        for name, vals in self.when.items():
+            applies &= np.isin(columns[name], vals)
+        met = np.ones(n, dtype=bool)
+        for name, vals in self.require.items():
+            met &= np.isin(columns[name], vals)
+        return ~applies | met
+
+
+@dataclass
+class DesignSpace:
+    kernel: str  # a results_schema KERNELS key
+    target: str
+    knobs: list[Knob]
+    rules: list[Rule]
+    description: str = ""
+    notes: list[str] = field(default_factory=list)
+    expected: dict = field(default_factory=dict)  # {"combinations": n, "valid": m}
+    name: str = ""  # the file's stem
+    path: str = ""
+
+    @property
+    def binary_kernel(self) -> str:
+        return BINARY_KERNEL[self.kernel]
+
+    def knob(self, name: str) -> Knob:
+        for k in self.knobs:
+            if k.name == name:
+                return k
+        raise KeyError(f"space {self.name} has no knob '{name}'")
+
+    @property
+    def varying(self) -> list[Knob]:
+        return [k for k in self.knobs if len(k.values) > 1]
+
+    @property
+    def combinations(self) -> int:
+        return int(np.prod([len(k.values) for k in self.knobs], dtype=np.int64))
+
+    def valid_mask(self, values: np.ndarray) -> np.ndarray:
+        """values: (n, len(knobs)) array of knob values in knob order."""
+        cols = {k.name: values[:, i] for i, k in enumerate(self.knobs)}
+        ok = np.ones(len(values), dtype=bool)
+        for r in self.rules:
+            ok &= r.holds(cols)
+        return ok
+
+    def all_values(self) -> np.ndarray:
+        """Every combination, in product order (the last knob varies fastest)."""
+        if self.combinations > MAX_ENUMERATION:
+            raise ValueError(f"space {self.name}: {self.combinations} combinations are too many "
+                             f"to enumerate (limit {MAX_ENUMERATION})")
+        grids = np.meshgrid(*[np.array(k.values, dtype=np.int32) for k in self.knobs],
+                            indexing="ij")
+        return np.stack([g.ravel() for g in grids], axis=1)
+
+    @cached_property
+    def valid_values(self) -> np.ndarray:
+        """Every valid design as an (n, len(knobs)) array, in product order."""
+        every = self.all_values()
+        return every[self.valid_mask(every)]
+
+    def broken_rule(self, design: tuple[int, ...]) -> Rule | None:
+        cols = {k.name: np.array([v]) for k, v in zip(self.knobs, design)}
+        return next((r for r in self.rules if not r.holds(cols)[0]), None)
+
+    def canonical(self, design: tuple[int, ...]) -> str:
+        """The binary's canonical string of the design (see the module docstring)."""
+        if not self.binary_kernel:
+            return f"{self.kernel}:" + ",".join(f"{k.name}={k.text(v)}"
+                                                  for k, v in zip(self.knobs, design))
+        ours = [f"{k.name}={k.text(v)}" for k, v in zip(self.knobs, design) if k.binary]
+        extra = [f"{k.name}={k.text(v)}" for k, v in zip(self.knobs, design) if not k.binary]
+        return f"{self.binary_kernel}:" + ",".join(ours) + (";" + ",".join(extra) if extra else "")
+
+    def binary_knobs(self, design: tuple[int, ...]) -> str:
+        """The value of --knobs-<kernel> for the binary: "knob=label,..."."""
+        return ",".join(f"{k.name}={k.text(v)}" for k, v in zip(self.knobs, design) if k.binary)
+
+    def parse_design(self, text: str) -> tuple[int, ...]:
+        """Inverse of canonical(); unnamed knobs must have a single value."""
+        body = text.split(":", 1)[1] if ":" in text.split(",", 1)[0] else text
+        given = {}
+        for part in filter(None, body.replace(";", ",").split(",")):
+            name, _, value = part.partition("=")
+            given[name.strip()] = self.knob(name.strip()).parse(value.strip())
+        out = []
+        for k in self.knobs:
+            if k.name in given:
+                out.append(given[k.name])
+            elif len(k.values) == 1:
+                out.append(k.values[0])
+            else:
+                raise ValueError(f"space {self.name}: design '{text}' leaves {k.name} unset")
+        return tuple(out)
+
+    def knob_columns(self, design: tuple[int, ...]) -> dict[str, float]:
+        """The design's knob_* result columns (values, as the paper's CSVs code them)."""
+        return {k.column: float(v) for k, v in zip(self.knobs, design)}
+
+
+def design_hash(canonical: str) -> str:
+    """FNV-1a 64 of the canonical string, as the binary's KnobSet::hash_hex()."""
+    h = 14695981039346656037
+    for byte in canonical.encode():
+        h = ((h ^ byte) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return f"{h:016x}"
+
+
+def _values_of(knob: Knob, given, path, where: str) -> tuple[int, ...]:
+    if not isinstance(given, list) or not given:
+        raise SpaceError(path, f"{where}: {knob.name} needs a non-empty list of values")
+    try:
+        return tuple(knob.parse(v) for v in given)
+    except ValueError as e:
+        raise SpaceError(path, f"{where}: {e}") from None
+
+
+def load_space(path) -> DesignSpace:
+    path = Path(path)
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as e:
+        raise SpaceError(path, f"cannot read the space file: {e}") from None
+    for key in ("kernel", "target", "knobs"):
+        if key not in doc:
+            raise SpaceError(path, f"missing field '{key}'")
+    if doc["kernel"] not in BINARY_KERNEL:
+        raise SpaceError(path, f"kernel '{doc['kernel']}' is not one of {list(BINARY_KERNEL)}")
+    knobs = []
+    for i, k in enumerate(doc["knobs"]):
+        try:
+            knobs.append(Knob(name=k["name"], values=tuple(int(v) for v in k["values"]),
+                              labels=tuple(k.get("labels", ())),
+                              paper_name=k.get("paper_name", ""),
+                              csv_column=k.get("csv_column", ""), binary=k.get("binary", True),
+                              help=k.get("help", "")))
+        except (KeyError, TypeError, ValueError) as e:
+            raise SpaceError(path, f"knobs[{i}]: needs name and integer values ({e})") from None
+        if not knobs[-1].values or len(set(knobs[-1].values)) != len(knobs[-1].values):
+            raise SpaceError(path, f"knobs[{i}] ({k['name']}): values must be distinct, non-empty")
+    by_name = {k.name: k for k in knobs}
+    if len(by_name) != len(knobs):
+        raise SpaceError(path, "knob names must be unique")
+    rules = []
+    for i, r in enumerate(doc.get("rules", [])):
+        where = f"rules[{i}] ({r.get('id', '?')})"
+        parts = {"when": {}, "require": {}}
+        for part in () if r.get("holds_trivially") else ("when", "require"):
+            spec = r.get(part)
+            if not isinstance(spec, dict) or not spec:
+                raise SpaceError(path, f"{where}: '{part}' must map knobs to value lists")
+            unknown = sorted(set(spec) - set(by_name))
+            if unknown:
+                raise SpaceError(path, f"{where}: unknown knobs {unknown}")
+            parts[part] = {n: _values_of(by_name[n], v, path, where) for n, v in spec.items()}
+        rules.append(Rule(id=str(r.get("id", f"R{i + 1}")), text=r.get("text", ""),
+                          when=parts["when"], require=parts["require"],
+                          source=r.get("source", "ours"),
+                          holds_trivially=str(r.get("holds_trivially", ""))))
+    return DesignSpace(kernel=doc["kernel"], target=doc["target"], knobs=knobs, rules=rules,
+                       description=doc.get("description", ""), notes=list(doc.get("notes", [])),
+                       expected=dict(doc.get("expected", {})), name=path.stem, path=str(path))

@@ -1,0 +1,145 @@
+"""dse/spaces/*.json: they parse, their counts are the paper's and the binary's, and the
+plans drawn from them are valid, unique, deterministic and (LHS) stratified."""
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from conftest import REPO
+from knobfusion_py.dse import sampling
+from knobfusion_py.dse.binary_check import check_space
+from knobfusion_py.dse.space import SpaceError, design_hash, load_space
+
+SPACES = REPO / "dse" / "spaces"
+PAPER_COUNTS = {"depth_fusion_paper": (18432, 1368), "raycasting_paper": (384, 384),
+                "combined_paper": (1536, 390), "icp_paper": (9216, 1536)}
+# What our binary's rules alone leave of the paper's value lists (the files' notes say why).
+OURS_ONLY = {"depth_fusion_paper": 1512, "raycasting_paper": 384, "combined_paper": 540,
+             "icp_paper": 6144}
+
+
+def space(name):
+    return load_space(SPACES / f"{name}.json")
+
+
+def test_every_space_file_parses_and_matches_its_expected_counts():
+    files = sorted(SPACES.glob("*.json"))
+    assert len(files) == 9
+    for f in files:
+        s = load_space(f)
+        assert (s.combinations, len(s.valid_values)) == (
+            s.expected["combinations"], s.expected["valid"]), f.name
+        assert s.description and s.target
+
+
+@pytest.mark.parametrize("name", sorted(PAPER_COUNTS))
+def test_paper_spaces_have_the_published_counts(name):
+    s = space(name)
+    assert (s.combinations, len(s.valid_values)) == PAPER_COUNTS[name]
+    ours = dataclasses.replace(s, rules=[r for r in s.rules if r.source == "ours"])
+    every = s.all_values()
+    assert ours.valid_mask(every).sum() == OURS_ONLY[name]
+
+
+def test_paper_designs_of_the_published_csvs_are_valid(shared_data):
+    import pandas as pd
+    room = shared_data / "seed_dse" / "de1" / "16.1" / "fr1_room_100"
+    for kernel in ("depth_fusion", "combined", "icp", "raycasting"):
+        s = space(f"{kernel}_paper")
+        csv = pd.read_csv(room / f"{kernel}_fpga.csv")
+        designs = csv[[k.column for k in s.knobs if k.column in csv.columns]]
+        assert designs.shape[1] == sum(k.column in csv.columns for k in s.knobs) >= 8
+        for row in designs.itertuples(index=False):
+            values = dict(zip(designs.columns, row))
+            design = tuple(int(values.get(k.column, k.values[0])) for k in s.knobs)
+            assert s.broken_rule(design) is None, (kernel, design)
+
+
+@pytest.mark.parametrize("name", sorted(p.stem for p in SPACES.glob("*.json")))
+def test_space_agrees_with_the_binary(kf_binary, name):
+    assert check_space(space(name), str(kf_binary)) is None
+
+
+def test_canonical_strings_round_trip_and_hash_like_the_binary():
+    s = space("icp_paper")
+    d = tuple(int(v) for v in s.valid_values[7])
+    text = s.canonical(d)
+    assert text.startswith("icp:point_interpolation=") and ";pipe_depth=2,compute_units=1" in text
+    assert s.parse_design(text) == d
+    assert design_hash("") == "cbf29ce484222325"  # FNV-1a 64 offset basis
+
+
+def test_bad_space_files_name_the_field(tmp_path):
+    good = json.loads((SPACES / "raycasting_cpu.json").read_text())
+    cases = [
+        (lambda d: d.pop("kernel"), "missing field 'kernel'"),
+        (lambda d: d.update(kernel="warp"), "kernel 'warp' is not one of"),
+        (lambda d: d["knobs"][0].update(values=[]), "values must be distinct, non-empty"),
+        (lambda d: d.update(rules=[{"id": "X", "when": {"nope": [1]}, "require": {
+            "refine": [1]}}]), "rules[0] (X): unknown knobs ['nope']"),
+        (lambda d: d.update(rules=[{"id": "Y", "when": {"minmax": ["sideways"]}, "require": {
+            "refine": [1]}}]), "'sideways' is not one of none, end, both"),
+        (lambda d: d.update(rules=[{"id": "Z", "when": {"refine": [1]}}]),
+         "'require' must map knobs to value lists"),
+    ]
+    for i, (edit, message) in enumerate(cases):
+        doc = json.loads(json.dumps(good))
+        edit(doc)
+        path = tmp_path / f"bad{i}.json"
+        path.write_text(json.dumps(doc))
+        with pytest.raises(SpaceError, match=None) as e:
+            load_space(path)
+        assert message in str(e.value) and str(path) in str(e.value)
+    (tmp_path / "junk.json").write_text("{")
+    with pytest.raises(SpaceError, match="cannot read the space file"):
+        load_space(tmp_path / "junk.json")
+
+
+def test_plans_are_valid_unique_and_deterministic():
+    s = space("depth_fusion_cpu")
+    for method in ("random", "lhs"):
+        a = sampling.plan(s, method, 60, seed=3)
+        assert len(a) == len(set(a)) == 60
+        assert all(s.broken_rule(d) is None for d in a)
+        assert a == sampling.plan(s, method, 60, seed=3) != sampling.plan(s, method, 60, seed=4)
+    assert len(sampling.plan(space("raycasting_cpu"), "lhs", 500, 1)) == 96  # n > valid: all
+    assert len(sampling.plan(s, "full", None, 1)) == 15048
+
+
+def test_lhs_is_stratified_in_every_margin_of_an_unconstrained_space():
+    s = space("raycasting_paper")  # no rules: LHS levels must be exact
+    d = np.array(sampling.plan(s, "lhs", 36, seed=5))
+    for i, k in enumerate(s.knobs):
+        counts = np.array([(d[:, i] == v).sum() for v in k.values])
+        assert counts.min() >= 36 // len(k.values) and counts.max() <= -(-36 // len(k.values))
+
+
+def test_lhs_keeps_structural_knobs_stratified_under_rules():
+    s = space("depth_fusion_cpu")
+    d = np.array(sampling.plan(s, "lhs", 120, seed=1))
+    xyz = [k.name for k in s.knobs].index("xyz_loop")
+    branch = [k.name for k in s.knobs].index("branch_pos")
+    # a knob no rule names keeps its exact strata but for the rare repeated point, which moves
+    # to the nearest unused valid design
+    assert 57 <= (d[:, branch] == 0).sum() <= 63
+    assert 45 <= (d[:, xyz] == 1).sum() <= 75  # work-items kept although F4/P1 bind them
+
+
+def test_interleave_spreads_every_plan_over_the_run():
+    merged = sampling.interleave([list(range(8)), ["a", "b"], ["x"]])
+    assert len(merged) == 11 and merged.index("a") < 4 and 4 <= merged.index("x") <= 7
+    assert [m for m in merged if isinstance(m, int)] == list(range(8))
+
+
+def test_knobfusion_dse_forwards_to_the_python_driver(kf_binary):
+    import subprocess
+    r = subprocess.run([kf_binary, "dse", "spaces", SPACES / "combined_paper.json"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("combined_paper: combined, 1536 combinations, 390 valid")
+    r = subprocess.run([kf_binary, "dse", "spaces", "/no/such/space.json"], capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 1 and "/no/such/space.json: cannot read the space file" in r.stderr
+    r = subprocess.run([kf_binary, "dse", "--help"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and "run,spaces,plan,export,status" in r.stdout
