@@ -127,9 +127,8 @@ STAGE_TIME_COLUMNS = _cols(
 
 KERNEL_TIME_COLUMNS = (
     _cols("REAL", "ms", ("kernel_ms", "mean device time per frame of the kernel under test"),
-          ("kernel_ms_median", "median per frame of the same (ICP, launched "
-                                                "many times a frame: median launch x launches "
-                                                "per frame)"), ("kernel_ms_std", "its standard deviation"),
+          ("kernel_ms_median", "median per frame of the same (empty for a kernel "
+                                                "launched several times a frame, as ICP)"), ("kernel_ms_std", "its standard deviation"),
           ("standalone_ms", "the paper's standalone kernel timer (its 'time' columns)"))
     + _cols("INTEGER", "frames", ("frames", "frames the times are averaged over"))
 )

@@ -103,4 +103,4 @@ def test_a_report_without_the_kernel_is_a_run_failure():
     report["kernels"] = {"icp_terms": {"launches": 40, "total_ms": 80.0, "median_ms": 1.5}}
     report["stages"]["track"] = {"count": 4, "mean_ms": 30.0, "median_ms": 25.0}
     row = row_from_report("icp", report)  # 10 launches per tracked frame
-    assert row["kernel_ms"] == 20.0 and row["kernel_ms_median"] == 15.0
+    assert row["kernel_ms"] == 20.0 and row["kernel_ms_median"] is None

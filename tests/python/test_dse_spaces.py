@@ -25,7 +25,7 @@ def space(name):
 
 def test_every_space_file_parses_and_matches_its_expected_counts():
     files = sorted(SPACES.glob("*.json"))
-    assert len(files) == 9
+    assert len(files) == 10
     for f in files:
         s = load_space(f)
         assert (s.combinations, len(s.valid_values)) == (

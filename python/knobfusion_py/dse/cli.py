@@ -8,6 +8,7 @@
   plan    print the designs a plan would measure
   export  write a store's results as CSV and/or SQLite for `knobfusion analyze`
   status  a study's claims and results by state
+  compare the best and worst measured design per kernel against the CPU backend (Markdown)
 """
 from __future__ import annotations
 
@@ -162,7 +163,14 @@ def main(argv=None) -> int:
     st = sub.add_parser("status", help="a study's claims and results")
     st.add_argument("--db", required=True)
     st.add_argument("--study", required=True)
-    args = p.parse_args(sys.argv[1:] if argv is None else argv)
+    sub.add_parser("compare", add_help=False,
+                   help="best / worst design per kernel vs the CPU backend (see compare --help)")
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["compare"]:
+        from .compare import main as compare_main
+
+        return compare_main(argv[1:])
+    args = p.parse_args(argv)
     try:
         if args.command == "run":
             return _run(args)

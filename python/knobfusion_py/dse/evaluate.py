@@ -7,10 +7,10 @@ Columns filled (see results_schema): the paper's stage columns from the stages' 
 frame (Tracking1 = track, Fusion_allocate = allocate, Fusion_integrate = fuse, or the
 Combined kernel's stage, Fusion = their sum, Raycast = raycast, Total_time = frame), the
 stages' medians, the kernel under test's device time per frame it ran in (kernel_ms: the
-mean launch, kernel_ms_median: the median launch, each times the launches per frame when it
-runs more than once a frame, as ICP does; frames whose tracking failed skip fusion, so the
-map kernels can run in fewer frames than the benchmark has), its OpenCL resource figures and
-build time, ATE, end-to-end speed.
+mean launch times the launches per frame; kernel_ms_median: the median launch, for kernels
+launched once a frame; ICP, launched per pyramid level and iteration, has only the mean;
+frames whose tracking failed skip fusion, so the map kernels can run in fewer frames than the
+benchmark has), its OpenCL resource figures and build time, ATE, end-to-end speed.
 """
 from __future__ import annotations
 
@@ -100,8 +100,11 @@ def row_from_report(kernel: str, report: dict) -> dict:
     # skip fusion): 1 for the map kernels, one per ICP iteration for icp_terms.
     ran = _stage(report, KERNEL_STAGE[kernel], "count") or frames
     per_frame = max(1.0, k["launches"] / ran)
+    # With several launches a frame (ICP: pyramid levels x iterations, of very different
+    # sizes) the median launch says nothing about a frame's total: no per-frame median then.
     row.update(kernel_ms=k["total_ms"] / k["launches"] * per_frame, kernel_launches=k["launches"],
-               kernel_launch_ms_median=k["median_ms"], kernel_ms_median=k["median_ms"] * per_frame)
+               kernel_launch_ms_median=k["median_ms"],
+               kernel_ms_median=k["median_ms"] if per_frame == 1.0 else None)
     for column, key in _CL_FIELDS.items():
         row[column] = k.get(key)
     return row
@@ -137,7 +140,7 @@ class BinaryEvaluator:
         cmd += BACKEND_ARGS[space.kernel](space.binary_knobs(design))
         if self.device and space.kernel != "baseline":
             cmd += ["--device", self.device]
-        return cmd + list(self.benchmark.extra_args)
+        return cmd + list(space.run_args) + list(self.benchmark.extra_args)
 
     def evaluate(self, space: DesignSpace, design, heartbeat=lambda: None) -> dict:
         broken = space.broken_rule(design)

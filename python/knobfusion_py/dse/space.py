@@ -101,6 +101,7 @@ class DesignSpace:
     expected: dict = field(default_factory=dict)  # {"combinations": n, "valid": m}
     name: str = ""  # the file's stem
     path: str = ""
+    run_args: list[str] = field(default_factory=list)  # more `knobfusion run` flags, every design
 
     @property
     def binary_kernel(self) -> str:
@@ -149,9 +150,10 @@ class DesignSpace:
 
     def canonical(self, design: tuple[int, ...]) -> str:
         """The binary's canonical string of the design (see the module docstring)."""
-        if not self.binary_kernel:
+        if not self.binary_kernel:  # the run flags tell the CPU baselines apart
+            args = f";args={' '.join(self.run_args)}" if self.run_args else ""
             return f"{self.kernel}:" + ",".join(f"{k.name}={k.text(v)}"
-                                                  for k, v in zip(self.knobs, design))
+                                                  for k, v in zip(self.knobs, design)) + args
         ours = [f"{k.name}={k.text(v)}" for k, v in zip(self.knobs, design) if k.binary]
         extra = [f"{k.name}={k.text(v)}" for k, v in zip(self.knobs, design) if not k.binary]
         return f"{self.binary_kernel}:" + ",".join(ours) + (";" + ",".join(extra) if extra else "")
@@ -163,6 +165,7 @@ class DesignSpace:
     def parse_design(self, text: str) -> tuple[int, ...]:
         """Inverse of canonical(); unnamed knobs must have a single value."""
         body = text.split(":", 1)[1] if ":" in text.split(",", 1)[0] else text
+        body = body.split(";args=", 1)[0]
         given = {}
         for part in filter(None, body.replace(";", ",").split(",")):
             name, _, value = part.partition("=")
@@ -243,4 +246,5 @@ def load_space(path) -> DesignSpace:
                           holds_trivially=str(r.get("holds_trivially", ""))))
     return DesignSpace(kernel=doc["kernel"], target=doc["target"], knobs=knobs, rules=rules,
                        description=doc.get("description", ""), notes=list(doc.get("notes", [])),
-                       expected=dict(doc.get("expected", {})), name=path.stem, path=str(path))
+                       expected=dict(doc.get("expected", {})), name=path.stem, path=str(path),
+                       run_args=[str(a) for a in doc.get("run_args", [])])

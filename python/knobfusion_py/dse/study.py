@@ -1,7 +1,8 @@
 """The Optuna side of a DSE: one multi-objective study per DSE study, in the same database as
 the results (Optuna's RDBStorage: SQLite locally, PostgreSQL for several workers).
 
-Objectives: maximise the kernel's throughput (1000 / kernel_ms_median, Hz), minimise ATE (m)
+Objectives: maximise the kernel's throughput (1000 / kernel_ms_median, Hz; kernel_ms, the
+mean, for ICP), minimise ATE (m)
 and minimise a resource figure (default cl_binary_bytes: on PoCL the per-work-item private
 memory a kernel reports is one constant, 1024 bytes, so the program's binary size is the figure
 that follows the knobs, as FPGA logic does in the paper). Parameters are named
@@ -73,12 +74,20 @@ def suggest(trial, space: DesignSpace) -> tuple[int, ...]:
                  if len(k.values) > 1 else k.values[0] for k in space.knobs)
 
 
+def kernel_time_ms(row) -> float:
+    """The median kernel time per frame, or the mean where there is no median (ICP)."""
+    median = row.get("kernel_ms_median")
+    if median is None or (isinstance(median, float) and math.isnan(median)):
+        return float(row["kernel_ms"])
+    return float(median)
+
+
 def objective_values(row: dict, resource: str) -> list[float] | None:
     """The three objectives of a finished row, or None when it failed or lacks one."""
     if row.get("status") != rs.STATUS_OK:
         return None
     try:
-        values = [1000.0 / float(row["kernel_ms_median"]), float(row["ate"]), float(row[resource])]
+        values = [1000.0 / kernel_time_ms(row), float(row["ate"]), float(row[resource])]
     except (KeyError, TypeError, ValueError, ZeroDivisionError):
         return None
     return values if all(math.isfinite(v) for v in values) else None
