@@ -72,3 +72,39 @@ def test_killed_real_run_resumes_the_design_it_was_measuring(tmp_path, kf_binary
     rows = dict(sql(db, 'SELECT "ID_x", status FROM results'))
     assert rows[killed_in] == "ok" and set(rows.values()) == {"ok"}
     assert sql(db, "SELECT MIN(kernel_ms_median), MIN(frames) FROM results")[0][1] == 5
+
+
+def test_another_worker_takes_over_a_dead_workers_stale_claim(tmp_path):
+    db, space = tmp_path / "dse.sqlite", SPACES / "raycasting_cpu.json"
+    common = ("run", "--db", db, "--study", "stale", "--space", space, "--method", "lhs",
+              "-n", 8, "--seed", 3, "--no-progress")
+    proc = start_dse(*common, "--fake", "2", "--worker", "dead")
+    running = "SELECT design_hash FROM dse_claims WHERE state = 'running' AND worker = 'dead'"
+    orphan = wait_for(lambda: sql(db, running), 120, "a running claim", proc)[0][0]
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    other = run_dse(*common, "--fake", "0", "--worker", "alive")  # heartbeat is fresh: kept
+    assert other.returncode == 0, other.stderr
+    assert sql(db, "SELECT worker, state FROM dse_claims WHERE design_hash = ?", orphan) == [
+        ("dead", "running")]
+    taken = run_dse(*common, "--fake", "0", "--worker", "alive", "--reclaim-stale", 0)
+    assert taken.returncode == 0 and "measured 1 designs" in taken.stdout, taken.stderr
+    check_exactly_once(db, "stale", planned_hashes(space, 8, 3))
+
+
+def test_killed_and_resumed_nsga2_search_keeps_its_budget_without_repeats(tmp_path):
+    db = tmp_path / "dse.sqlite"
+    args = ("run", "--db", db, "--study", "ga", "--space", SPACES / "icp_cpu.json", "--method",
+            "nsga2", "-n", 10, "--fake", "0.3", "--worker", "w", "--no-progress")
+    proc = start_dse(*args)
+    wait_for(lambda: done_count(db, "ga") >= 3, 120, "3 designs", proc)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    resumed = run_dse(*args)
+    assert resumed.returncode == 0, resumed.stderr
+    measured = sql(db, "SELECT \"ID_x\" FROM results WHERE study = 'ga' AND status = 'ok'")
+    assert len(measured) == len(set(measured)) == 10
+    assert sql(db, "SELECT COUNT(*) FROM dse_claims WHERE study = 'ga' AND state = 'running'") \
+        == [(0,)]
+    trials = optuna.load_study(study_name="ga", storage=f"sqlite:///{db}").get_trials()
+    assert not [t for t in trials if t.state == optuna.trial.TrialState.RUNNING]
