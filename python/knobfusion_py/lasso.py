@@ -103,8 +103,11 @@ def fit_lasso(knobs: pd.DataFrame, target, recipe: LassoRecipe = LassoRecipe(),
     if np.isnan(x_all).any():
         bad = [c for c, n in zip(cols, np.isnan(x_all).sum(axis=0)) if n]
         raise ValueError(f"{target_name}: knob values missing in {bad}")
-    if len(y) < 3 or np.ptp(y) == 0:
-        raise ValueError(f"{target_name}: need >= 3 designs with differing values, got {len(y)}")
+    # Differences at rounding level are no signal (e.g. the same ATE from every design whose
+    # kernel matches the CPU's bit for bit, summed in a different order).
+    if len(y) < 3 or np.ptp(y) <= 1e-9 * np.abs(y).max():
+        raise ValueError(f"{target_name}: need >= 3 designs with differing values, got {len(y)}"
+                         f"{' (all equal to rounding)' if len(y) >= 3 else ''}")
     varying = [i for i in range(len(cols)) if np.ptp(x_all[:, i]) > 0]
     if not varying:
         raise ValueError(f"{target_name}: no knob varies over the {len(y)} designs")

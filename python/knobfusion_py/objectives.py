@@ -36,9 +36,11 @@ TOTAL_TIME = "Total_time"
 LOGIC_CAPACITY_ALMS = {"de1": 32070, "de5": 234720}
 
 # Resource figure to plot and model, in order of preference: the FPGA's fitted logic, else the
-# OpenCL kernel's memory footprint, else its program size; the first that varies over the
-# designs wins (PoCL reports one constant private size, 1024 bytes, for every kernel).
-RESOURCE_PREFERENCE = ("logic", "cl_private_mem_bytes", "cl_local_mem_bytes", "cl_binary_bytes")
+# OpenCL program's binary size (it grows with unrolling and specialisation as logic does),
+# else the kernel's memory footprint; the first that varies over the designs wins (PoCL
+# reports one constant private size, 1024 bytes, for every kernel, and local memory is 0 for
+# most designs, which usable() would drop).
+RESOURCE_PREFERENCE = ("logic", "cl_binary_bytes", "cl_private_mem_bytes", "cl_local_mem_bytes")
 
 
 def _has_values(df: pd.DataFrame, column: str) -> bool:
