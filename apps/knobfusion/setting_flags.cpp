@@ -40,6 +40,11 @@ void SettingFlags::add_to(CLI::App* app) {
            [](PipelineConfig& c, const int& v) { c.map.excess_size = v; });
   add<int>(map, "--blocks", "voxel-block pool size (blocks of 8x8x8 voxels)", d.map.num_blocks,
            [](PipelineConfig& c, const int& v) { c.map.num_blocks = v; });
+  add<int>(map, "--combined-splat",
+           "Combined kernel post-pass: splat each selected voxel over up to this many pixels "
+           "(0 = the paper's one-pixel hole fill)",
+           d.map.combined_splat_radius_px,
+           [](PipelineConfig& c, const int& v) { c.map.combined_splat_radius_px = v; });
 
   auto* pre = app->add_option_group("Depth", "depth preprocessing");
   add<float>(pre, "--min-depth", "readings nearer than this (m) are ignored",

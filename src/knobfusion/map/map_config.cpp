@@ -18,6 +18,9 @@ void MapConfig::validate() const {
     fail(fmt::format("num_buckets must be a power of two (got {})", num_buckets));
   if (excess_size < 0) fail(fmt::format("excess_size must be >= 0 (got {})", excess_size));
   if (num_blocks < 1) fail(fmt::format("num_blocks must be >= 1 (got {})", num_blocks));
+  if (combined_splat_radius_px < 0 || combined_splat_radius_px > 8)
+    fail(fmt::format("combined_splat_radius_px must be in [0, 8] (got {})",
+                     combined_splat_radius_px));
   // Block coordinates are shorts in the hash entries.
   const double extent_m = 32767.0 * KF_BLOCK_SIZE * voxel_size_m;
   if (extent_m < 10.0)

@@ -15,6 +15,9 @@ struct MapConfig {
   int excess_size = 0x20000;  // overflow entries for colliding blocks
   int num_blocks = 0x20000;   // voxel-block pool (512 voxels each, 4 bytes a voxel)
   bool with_color = false;
+  // The Combined kernel's post-pass: 0 = the paper's one-pixel hole fill; > 0 = footprint
+  // splatting of the selected voxels up to this radius in pixels (shared/combined.h).
+  int combined_splat_radius_px = 3;
 
   // Throws kf::Error naming the field when a value is unusable.
   void validate() const;

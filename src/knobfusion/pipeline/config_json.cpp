@@ -9,7 +9,8 @@
 namespace kf {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(MapConfig, voxel_size_m, mu_m, max_weight,
-                                                num_buckets, excess_size, num_blocks, with_color)
+                                                num_buckets, excess_size, num_blocks, with_color,
+                                                combined_splat_radius_px)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PreprocessConfig, min_depth_m, max_depth_m,
                                                 bilateral, bilateral_sigma_px, bilateral_sigma_m)
 NLOHMANN_JSON_SERIALIZE_ENUM(RobustKernel, {{RobustKernel::kNone, "none"},

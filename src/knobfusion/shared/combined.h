@@ -74,4 +74,61 @@ KF_FN int kf_combined_fill(const kf_float3* neighbours, const int* valid, kf_flo
   return 1;
 }
 
+KF_FN int kf_combined_imin(int a, int b) {
+  return a < b ? a : b;
+}
+KF_FN int kf_combined_imax(int a, int b) {
+  return a > b ? a : b;
+}
+KF_FN int kf_combined_iabs(int a) {
+  return a < 0 ? -a : a;
+}
+
+/* Camera depth of a selected world point (w > 0; 0 for none), the input of the splat. */
+KF_FN float kf_combined_camera_depth(float x, float y, float z, float w, kf_pose T_C_W) {
+  if (!(w > 0.0f)) return 0.0f;
+  return T_C_W.m[8] * x + T_C_W.m[9] * y + T_C_W.m[10] * z + T_C_W.m[11];
+}
+
+/* Our alternative to that fill, for close range, where a 1 cm voxel spans several pixels
+ * (fx * voxel / z) and the one-pixel-per-voxel map is mostly holes: every selected point, at
+ * camera depth z_j, covers the pixels within r_j = min(max_radius, 0.75 fx voxel / z_j)
+ * (Chebyshev distance) of its own pixel, i.e. 1.5 times its half footprint, so neighbouring
+ * voxels' splats overlap. A pixel takes the tent-weighted (1 - d / (r_j + 1)) mean depth of
+ * the splats of the front-most surface covering it (those within mu of the nearest), on its
+ * own ray: the model map becomes a dense, smooth depth map whose normals (central
+ * differences) are usable by the tracker. `z_map` holds each pixel's selected camera depth (0:
+ * none). Returns the depth, 0 when no splat covers (x, y). */
+KF_FN float kf_combined_splat_depth(KF_GLOBAL const float* z_map, int width, int height, int x,
+                                    int y, float fx, float voxel_m, float mu_m, int max_radius) {
+  const int x0 = kf_combined_imax(x - max_radius, 0),
+            x1 = kf_combined_imin(x + max_radius, width - 1);
+  const int y0 = kf_combined_imax(y - max_radius, 0),
+            y1 = kf_combined_imin(y + max_radius, height - 1);
+  const float reach = 0.75f * fx * voxel_m;
+  float z_front = 1e30f;
+  for (int v = y0; v <= y1; ++v)
+    for (int u = x0; u <= x1; ++u) {
+      const float z = z_map[u + v * width];
+      if (!(z > 0.0f)) continue;
+      const float r = KF_FMIN((float)max_radius, reach / z);
+      const float d = (float)kf_combined_imax(kf_combined_iabs(u - x), kf_combined_iabs(v - y));
+      if (d <= r && z < z_front) z_front = z;
+    }
+  if (z_front >= 1e30f) return 0.0f;
+  float sum_wz = 0.0f, sum_w = 0.0f;
+  for (int v = y0; v <= y1; ++v)
+    for (int u = x0; u <= x1; ++u) {
+      const float z = z_map[u + v * width];
+      if (!(z > 0.0f) || z > z_front + mu_m) continue;
+      const float r = KF_FMIN((float)max_radius, reach / z);
+      const float d = (float)kf_combined_imax(kf_combined_iabs(u - x), kf_combined_iabs(v - y));
+      if (d > r) continue;
+      const float w = 1.0f - d / (r + 1.0f);
+      sum_wz += w * z;
+      sum_w += w;
+    }
+  return sum_wz / sum_w;
+}
+
 #endif /* KF_SHARED_COMBINED_H */

@@ -4,7 +4,11 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstdlib>
+
+#include "knobfusion/core/image.hpp"
 
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
 #include "knobfusion/backend/shared_conversions.hpp"
@@ -56,6 +60,125 @@ void fuse_blocks_with_keys(TsdfMap& map, const std::vector<int>& slots, const Ma
       });
 }
 
+// The paper's post-pass: one-pixel holes from their 3x3 neighbourhood (kf_combined_fill).
+void fill_one_pixel_holes(const Image<Float4>& resolved, Image<Float4>& out) {
+  out = resolved;
+  const int width = resolved.width(), height = resolved.height();
+  tbb::parallel_for(tbb::blocked_range<int>(1, height - 1, 8),
+                    [&](const tbb::blocked_range<int>& rows) {
+                      for (int y = rows.begin(); y < rows.end(); ++y)
+                        for (int x = 1; x < width - 1; ++x) {
+                          if (resolved.at(x, y).w > 0) continue;
+                          kf_float3 n[8];
+                          int valid[8];
+                          int k = 0;
+                          for (int dy = -1; dy <= 1; ++dy)
+                            for (int dx = -1; dx <= 1; ++dx) {
+                              if (dx == 0 && dy == 0) continue;
+                              const Float4& q = resolved.at(x + dx, y + dy);
+                              n[k] = kf_f3(q.x, q.y, q.z);
+                              valid[k++] = q.w > 0;
+                            }
+                          kf_float3 filled;
+                          if (kf_combined_fill(n, valid, &filled))
+                            out.at(x, y) = Float4{filled.x, filled.y, filled.z, 1.f};
+                        }
+                    });
+}
+
+}  // namespace
+
+// kf_combined_splat_depth for every pixel, a row of pixels at a time: for each window offset
+// (in the function's order) the row's pixels are updated together, which the compiler
+// vectorises; the maps are padded with `radius` empty pixels so no pixel needs a clamped
+// window. Each pixel sees the same terms in the same order as the shared function (skipped
+// terms add nothing), so the depths are the same to the bit (tests/unit/cpu_backend).
+void cpu_splat_depths(const Image<float>& z_map, float fx, float voxel_m, float mu_m, int radius,
+                      Image<float>& out) {
+  const int width = z_map.width(), height = z_map.height(), pw = width + 2 * radius;
+  const float reach = 0.75f * fx * voxel_m;
+  // Padded depth and radius maps (0 = no splat), the radius as the shared function computes it.
+  std::vector<float> z_pad(static_cast<std::size_t>(pw) * height, 0.f), r_pad(z_pad.size(), 0.f);
+  tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& r) {
+    for (int y = r.begin(); y < r.end(); ++y)
+      for (int x = 0; x < width; ++x) {
+        const float z = z_map.at(x, y);
+        if (!(z > 0.f)) continue;
+        const std::size_t i = static_cast<std::size_t>(y) * pw + x + radius;
+        z_pad[i] = z;
+        r_pad[i] = KF_FMIN(static_cast<float>(radius), reach / z);
+      }
+  });
+  out.resize(width, height, 0.f);
+  tbb::parallel_for(tbb::blocked_range<int>(0, height, 4), [&](const tbb::blocked_range<int>& r) {
+    std::vector<float> front(width), sum_wz(width), sum_w(width);
+    for (int y = r.begin(); y < r.end(); ++y) {
+      const int v0 = std::max(y - radius, 0), v1 = std::min(y + radius, height - 1);
+      std::fill(front.begin(), front.end(), 1e30f);
+      for (int v = v0; v <= v1; ++v)
+        for (int du = -radius; du <= radius; ++du) {
+          const float d = static_cast<float>(std::max(std::abs(du), std::abs(v - y)));
+          const float* zs = z_pad.data() + static_cast<std::size_t>(v) * pw + radius + du;
+          const float* rs = r_pad.data() + static_cast<std::size_t>(v) * pw + radius + du;
+          float* f = front.data();
+          for (int x = 0; x < width; ++x) {
+            const float z = zs[x], rr = rs[x], fr = f[x];
+            const bool covers = (z > 0.f) & (d <= rr) & (z < fr);  // no branches: vectorised
+            f[x] = covers ? z : fr;
+          }
+        }
+      std::fill(sum_wz.begin(), sum_wz.end(), 0.f);
+      std::fill(sum_w.begin(), sum_w.end(), 0.f);
+      for (int v = v0; v <= v1; ++v)
+        for (int du = -radius; du <= radius; ++du) {
+          const float d = static_cast<float>(std::max(std::abs(du), std::abs(v - y)));
+          const float* zs = z_pad.data() + static_cast<std::size_t>(v) * pw + radius + du;
+          const float* rs = r_pad.data() + static_cast<std::size_t>(v) * pw + radius + du;
+          for (int x = 0; x < width; ++x) {
+            const float z = zs[x], rr = rs[x], fr = front[x];
+            const bool take = (z > 0.f) & (z <= fr + mu_m) & (d <= rr);
+            const float w = 1.0f - d / (rr + 1.0f);
+            sum_wz[x] += take ? w * z : 0.f;
+            sum_w[x] += take ? w : 0.f;
+          }
+        }
+      for (int x = 0; x < width; ++x) out.at(x, y) = front[x] < 1e30f ? sum_wz[x] / sum_w[x] : 0.f;
+    }
+  });
+}
+
+namespace {
+
+// Footprint splatting (kf_combined_splat_depth): every pixel's point from the splatted depth.
+void splat_points(const Image<Float4>& resolved, const MapFrame& frame, const kf_map_params& params,
+                  int radius, Image<Float4>& out) {
+  const int width = resolved.width(), height = resolved.height();
+  const kf_pose T_C_W = to_kf_pose(frame.T_W_C.inverse()), T_W_C = to_kf_pose(frame.T_W_C);
+  const kf_intrinsics K = to_kf_intrinsics(frame.K);
+  Image<float> z_map(width, height, 0.f), splatted;
+  tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& r) {
+    for (int y = r.begin(); y < r.end(); ++y)
+      for (int x = 0; x < width; ++x) {
+        const Float4& p = resolved.at(x, y);
+        z_map.at(x, y) = kf_combined_camera_depth(p.x, p.y, p.z, p.w, T_C_W);
+      }
+  });
+  cpu_splat_depths(z_map, K.fx, params.voxel_size_m, params.mu_m, radius, splatted);
+  out.resize(width, height, Float4{});
+  tbb::parallel_for(tbb::blocked_range<int>(0, height, 8), [&](const tbb::blocked_range<int>& r) {
+    for (int y = r.begin(); y < r.end(); ++y)
+      for (int x = 0; x < width; ++x) {
+        const float z = splatted.at(x, y);
+        if (!(z > 0.f)) {
+          out.at(x, y) = Float4{};
+          continue;
+        }
+        const kf_float3 p = kf_pose_apply(T_W_C, kf_backproject(K, (float)x, (float)y, z));
+        out.at(x, y) = Float4{p.x, p.y, p.z, 1.f};
+      }
+  });
+}
+
 }  // namespace
 
 void cpu_fuse_and_project(TsdfMap& map, const std::vector<int>& slots, const MapFrame& frame,
@@ -79,27 +202,12 @@ void cpu_fuse_and_project(TsdfMap& map, const std::vector<int>& slots, const Map
       });
   out.K = K;
   out.T_W_C = frame.T_W_C;
-  out.points_W = resolved;
-  tbb::parallel_for(tbb::blocked_range<int>(1, K.height - 1, 8),
-                    [&](const tbb::blocked_range<int>& rows) {
-                      for (int y = rows.begin(); y < rows.end(); ++y)
-                        for (int x = 1; x < K.width - 1; ++x) {
-                          if (resolved.at(x, y).w > 0) continue;
-                          kf_float3 n[8];
-                          int valid[8];
-                          int k = 0;
-                          for (int dy = -1; dy <= 1; ++dy)
-                            for (int dx = -1; dx <= 1; ++dx) {
-                              if (dx == 0 && dy == 0) continue;
-                              const Float4& q = resolved.at(x + dx, y + dy);
-                              n[k] = kf_f3(q.x, q.y, q.z);
-                              valid[k++] = q.w > 0;
-                            }
-                          kf_float3 filled;
-                          if (kf_combined_fill(n, valid, &filled))
-                            out.points_W.at(x, y) = Float4{filled.x, filled.y, filled.z, 1.f};
-                        }
-                    });
+  const int splat_radius = map.config().combined_splat_radius_px;
+  if (splat_radius > 0) {
+    splat_points(resolved, frame, params, splat_radius, out.points_W);
+  } else {
+    fill_one_pixel_holes(resolved, out.points_W);
+  }
 }
 
 }  // namespace kf

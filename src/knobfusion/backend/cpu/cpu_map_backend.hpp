@@ -29,6 +29,10 @@ void cpu_integrate_blocks(TsdfMap& map, const std::vector<int>& slots, const Map
 // Combined fuse + cast: the selection keys per pixel are kept in `keys` (reused across calls).
 void cpu_fuse_and_project(TsdfMap& map, const std::vector<int>& slots, const MapFrame& frame,
                           std::vector<std::uint64_t>& keys, RaycastResult& out);
+// The Combined kernel's footprint splat (kf_combined_splat_depth) of a camera-depth map of
+// selected points (0 = none) into `out`, every pixel, to the bit of the shared function.
+void cpu_splat_depths(const Image<float>& z_map, float fx, float voxel_m, float mu_m, int radius,
+                      Image<float>& out);
 void cpu_cast_rays(const TsdfMap& map, const CpuBlockIndex& index, const RangeImage& range,
                    const PinholeIntrinsics& K, const Pose& T_W_C, const RaycastSettings& settings,
                    RaycastResult& out);

@@ -68,6 +68,7 @@ OpenClMapBackend::OpenClMapBackend(const MapConfig& config, std::shared_ptr<ClDe
     points_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_float4) * pixels);
     normals_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_float4) * pixels);
     keys_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_ulong) * pixels);
+    combined_depth_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(float) * pixels);
     device_->queue().enqueueWriteBuffer(entries_, CL_TRUE, 0,
                                         sizeof(kf_hash_entry) * map_.entry_count(), map_.entries());
   } catch (const cl::Error& e) {
@@ -312,12 +313,31 @@ void OpenClMapBackend::integrate_and_cast(const MapFrame& frame, RaycastResult& 
     resolve.setArg(7, height_);
     resolve.setArg(8, normals_);  // scratch: the unfilled points
     run(resolve, image, tile, "combined_resolve");
-    cl::Kernel fill = kernel("combined.cl", &knobs_.combined, "combined_fill");
-    fill.setArg(0, normals_);
-    fill.setArg(1, points_);
-    fill.setArg(2, width_);
-    fill.setArg(3, height_);
-    run(fill, image, tile, "combined_fill");
+    const int splat_radius = map_.config().combined_splat_radius_px;
+    if (splat_radius > 0) {
+      cl::Kernel depths = kernel("combined.cl", &knobs_.combined, "combined_depths");
+      depths.setArg(0, normals_);
+      depths.setArg(1, T_C_W);
+      depths.setArg(2, width_);
+      depths.setArg(3, height_);
+      depths.setArg(4, combined_depth_);
+      run(depths, image, tile, "combined_depths");
+      cl::Kernel splat = kernel("combined.cl", &knobs_.combined, "combined_splat");
+      splat.setArg(0, combined_depth_);
+      splat.setArg(1, to_kf_intrinsics(frame.K));
+      splat.setArg(2, map_.params());
+      splat.setArg(3, splat_radius);
+      splat.setArg(4, T_W_C);
+      splat.setArg(5, points_);
+      run(splat, image, tile, "combined_splat");
+    } else {
+      cl::Kernel fill = kernel("combined.cl", &knobs_.combined, "combined_fill");
+      fill.setArg(0, normals_);
+      fill.setArg(1, points_);
+      fill.setArg(2, width_);
+      fill.setArg(3, height_);
+      run(fill, image, tile, "combined_fill");
+    }
     out.K = frame.K;
     out.T_W_C = frame.T_W_C;
     download_maps(out, true);

@@ -64,7 +64,7 @@ class OpenClMapBackend final : public MapBackend {
   OpenClMapKnobs knobs_;
   int width_, height_;
   cl::Buffer entries_, voxels_, colors_, depth_, color_image_, visible_, range_min_, range_max_,
-      points_, normals_, keys_, change_slots_, change_values_, new_blocks_;
+      points_, normals_, keys_, combined_depth_, change_slots_, change_values_, new_blocks_;
   std::size_t change_capacity_ = 0, new_block_capacity_ = 0;
   int num_visible_ = 0;
   RangeImage range_;

@@ -114,3 +114,28 @@ __kernel void combined_fill(__global const float4* points, __global float4* fill
   }
   filled[x + y * width] = out;
 }
+
+/* Camera depth of each selected point: the input of the footprint splat. */
+__kernel void combined_depths(__global const float4* points, kf_pose T_C_W, int width, int height,
+                              __global float* z_map) {
+  const int x = (int)get_global_id(0), y = (int)get_global_id(1);
+  if (x >= width || y >= height) return;
+  const float4 p = points[x + y * width];
+  z_map[x + y * width] = kf_combined_camera_depth(p.x, p.y, p.z, p.w, T_C_W);
+}
+
+/* Footprint splatting of the selected points (shared/combined.h kf_combined_splat_depth): the
+ * point of every pixel on its own ray at the splatted depth. */
+__kernel void combined_splat(__global const float* z_map, kf_intrinsics K, kf_map_params params,
+                             int radius, kf_pose T_W_C, __global float4* points) {
+  const int x = (int)get_global_id(0), y = (int)get_global_id(1);
+  if (x >= K.width || y >= K.height) return;
+  const float z = kf_combined_splat_depth(z_map, K.width, K.height, x, y, K.fx, params.voxel_size_m,
+                                          params.mu_m, radius);
+  float4 out = (float4)(0.0f, 0.0f, 0.0f, 0.0f);
+  if (z > 0.0f) {
+    const kf_float3 p = kf_pose_apply(T_W_C, kf_backproject(K, (float)x, (float)y, z));
+    out = (float4)(p.x, p.y, p.z, 1.0f);
+  }
+  points[x + y * K.width] = out;
+}
