@@ -1,64 +1,21 @@
 // The Combined kernel on the CPU (the oracle of the OpenCL one): Depth Fusion that keeps, per
-// pixel, the key of the voxel with the smallest |sdf| (shared/combined.h), then resolves the
-// keys to points and fills one-pixel holes.
+// pixel, the key of the voxel with the smallest |sdf| (shared/combined.h; the fusion loop is
+// cpu_fusion.cpp's), then resolves the keys to points and splats them over their footprints
+// (or, with radius 0, fills one-pixel holes as the paper did).
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdlib>
-
-#include "knobfusion/core/image.hpp"
 
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
 #include "knobfusion/backend/shared_conversions.hpp"
+#include "knobfusion/core/image.hpp"
 #include "knobfusion/shared/combined.h"
 
 namespace kf {
 
 namespace {
-
-void atomic_min(std::uint64_t& target, std::uint64_t value) {
-  std::atomic_ref<std::uint64_t> ref(target);
-  std::uint64_t current = ref.load(std::memory_order_relaxed);
-  while (value < current && !ref.compare_exchange_weak(current, value, std::memory_order_relaxed)) {
-  }
-}
-
-void fuse_blocks_with_keys(TsdfMap& map, const std::vector<int>& slots, const MapFrame& frame,
-                           std::vector<std::uint64_t>& keys) {
-  const kf_map_params params = map.params();
-  const kf_pose T_C_W = to_kf_pose(frame.T_W_C.inverse());
-  const kf_intrinsics K = to_kf_intrinsics(frame.K);
-  const float* depth = frame.depth_m->data();
-  const float voxel = params.voxel_size_m, mu = params.mu_m;
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, slots.size(), 4),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-          const int slot = slots[i];
-          const kf_hash_entry e = map.entries()[slot];
-          kf_voxel* block = map.block(e.ptr);
-          const int vx0 = e.x * KF_BLOCK_SIZE, vy0 = e.y * KF_BLOCK_SIZE, vz0 = e.z * KF_BLOCK_SIZE;
-          for (int local = 0; local < KF_BLOCK_VOXELS; ++local) {
-            const int x = local & 7, y = (local >> 3) & 7, z = local >> 6;
-            const kf_float3 p_W =
-                kf_f3(static_cast<float>(vx0 + x) * voxel, static_cast<float>(vy0 + y) * voxel,
-                      static_cast<float>(vz0 + z) * voxel);
-            float z_C;
-            const int pixel = kf_voxel_pixel(K, T_C_W, p_W, &z_C);
-            if (pixel < 0) continue;
-            const float d = depth[pixel];
-            if (!kf_tsdf_accepts(d, z_C, mu)) continue;
-            const float eta = d - z_C;
-            block[local] = kf_tsdf_update(block[local], eta, mu, params.max_weight);
-            if (kf_combined_candidate(eta, mu))
-              atomic_min(keys[static_cast<std::size_t>(pixel)],
-                         kf_combined_key(block[local].sdf, kf_combined_voxel_id_of(slot, local)));
-          }
-        }
-      });
-}
 
 // The paper's post-pass: one-pixel holes from their 3x3 neighbourhood (kf_combined_fill).
 void fill_one_pixel_holes(const Image<Float4>& resolved, Image<Float4>& out) {
@@ -184,8 +141,7 @@ void splat_points(const Image<Float4>& resolved, const MapFrame& frame, const kf
 void cpu_fuse_and_project(TsdfMap& map, const std::vector<int>& slots, const MapFrame& frame,
                           std::vector<std::uint64_t>& keys, RaycastResult& out) {
   const PinholeIntrinsics& K = frame.K;
-  keys.assign(static_cast<std::size_t>(K.width) * K.height, KF_COMBINED_NO_KEY);
-  fuse_blocks_with_keys(map, slots, frame, keys);
+  cpu_integrate_blocks_with_keys(map, slots, frame, keys);
 
   const kf_pose T_C_W = to_kf_pose(frame.T_W_C.inverse()), T_W_C = to_kf_pose(frame.T_W_C);
   const kf_map_params params = map.params();

@@ -5,10 +5,14 @@
 // OpenCL kernel) leaves them. Colour, when fused, is updated per accepted voxel with
 // kf_color_update.
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+
+#include <algorithm>
 
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
 #include "knobfusion/backend/shared_conversions.hpp"
+#include "knobfusion/shared/combined.h"
 #include "knobfusion/shared/tsdf_update.h"
 
 #if defined(__AVX512F__)
@@ -32,6 +36,17 @@ struct FusionInputs {
   int max_weight;
 };
 
+// Where the Combined kernel's selection keys go (keys == nullptr: plain fusion): the smallest
+// key per pixel (shared/combined.h), kept in a per-thread buffer, so no atomics are needed.
+struct KeySink {
+  std::uint64_t* keys = nullptr;
+  int slot = 0;
+  void keep(int pixel, std::uint64_t key) const {
+    std::uint64_t& k = keys[pixel];
+    k = std::min(k, key);
+  }
+};
+
 void fuse_color(const FusionInputs& in, kf_voxel_rgb* rgb, int local, int pixel, float eta) {
   const Rgb8 c = in.color[pixel];
   rgb[local] = kf_color_update(rgb[local], eta, in.mu_m, c.r, c.g, c.b, in.max_weight);
@@ -39,8 +54,8 @@ void fuse_color(const FusionInputs& in, kf_voxel_rgb* rgb, int local, int pixel,
 
 #if !KF_FUSION_AVX512
 // The loop as the OpenCL kernel states it, one voxel at a time.
-void fuse_block(const FusionInputs& in, const kf_hash_entry& e, kf_voxel* block,
-                kf_voxel_rgb* rgb) {
+void fuse_block(const FusionInputs& in, const kf_hash_entry& e, kf_voxel* block, kf_voxel_rgb* rgb,
+                const KeySink& sink) {
   const int vx0 = e.x * KF_BLOCK_SIZE, vy0 = e.y * KF_BLOCK_SIZE, vz0 = e.z * KF_BLOCK_SIZE;
   for (int z = 0; z < KF_BLOCK_SIZE; ++z)
     for (int y = 0; y < KF_BLOCK_SIZE; ++y)
@@ -56,6 +71,9 @@ void fuse_block(const FusionInputs& in, const kf_hash_entry& e, kf_voxel* block,
         const int local = kf_voxel_linear(x, y, z);
         block[local] = kf_tsdf_update(block[local], d - z_C, in.mu_m, in.max_weight);
         if (rgb != nullptr) fuse_color(in, rgb, local, pixel, d - z_C);
+        if (sink.keys != nullptr && kf_combined_candidate(d - z_C, in.mu_m))
+          sink.keep(pixel,
+                    kf_combined_key(block[local].sdf, kf_combined_voxel_id_of(sink.slot, local)));
       }
 }
 #endif
@@ -63,8 +81,8 @@ void fuse_block(const FusionInputs& in, const kf_hash_entry& e, kf_voxel* block,
 #if KF_FUSION_AVX512
 
 // Lanes 0..15: voxels x = l & 7 of rows y0 + (l >> 3), i.e. 16 consecutive voxels of a block.
-void fuse_block(const FusionInputs& in, const kf_hash_entry& e, kf_voxel* block,
-                kf_voxel_rgb* rgb) {
+void fuse_block(const FusionInputs& in, const kf_hash_entry& e, kf_voxel* block, kf_voxel_rgb* rgb,
+                const KeySink& sink) {
   const __m512i lane = _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
   const __m512i lane_x = _mm512_and_si512(lane, _mm512_set1_epi32(7));
   const __m512i lane_y = _mm512_srli_epi32(lane, 3);
@@ -145,6 +163,20 @@ void fuse_block(const FusionInputs& in, const kf_hash_entry& e, kf_voxel* block,
       const __m512i pad = _mm512_and_si512(raw, _mm512_set1_epi32(static_cast<int>(0xff000000u)));
       const __m512i updated = _mm512_or_si512(_mm512_or_si512(sdf, _mm512_slli_epi32(w, 16)), pad);
       _mm512_mask_storeu_epi32(at, accept, updated);
+      if (sink.keys != nullptr) {  // kf_combined_candidate: |eta| <= mu
+        const __mmask16 candidate = accept & _mm512_cmp_ps_mask(_mm512_abs_ps(eta), mu, _CMP_LE_OQ);
+        if (candidate != 0) {
+          alignas(64) int pixels[16], sdfs[16];
+          _mm512_store_si512(pixels, pixel);
+          _mm512_store_si512(sdfs, sdf);
+          const int base = kf_voxel_linear(0, y0, z);
+          for (unsigned bits = candidate; bits != 0; bits &= bits - 1) {
+            const int l = __builtin_ctz(bits);
+            sink.keep(pixels[l], kf_combined_key(static_cast<short>(sdfs[l]),
+                                                 kf_combined_voxel_id_of(sink.slot, base + l)));
+          }
+        }
+      }
       if (rgb != nullptr) {
         alignas(64) int pixels[16];
         alignas(64) float etas[16];
@@ -164,7 +196,9 @@ void fuse_block(const FusionInputs& in, const kf_hash_entry& e, kf_voxel* block,
 
 }  // namespace
 
-void cpu_integrate_blocks(TsdfMap& map, const std::vector<int>& slots, const MapFrame& frame) {
+namespace {
+
+FusionInputs fusion_inputs(const TsdfMap& map, const MapFrame& frame) {
   const kf_map_params params = map.params();
   FusionInputs in;
   in.T_C_W = to_kf_pose(frame.T_W_C.inverse());
@@ -174,19 +208,50 @@ void cpu_integrate_blocks(TsdfMap& map, const std::vector<int>& slots, const Map
   in.voxel_m = params.voxel_size_m;
   in.mu_m = params.mu_m;
   in.max_weight = params.max_weight;
-  kf_voxel_rgb* colors = in.color != nullptr ? map.colors() : nullptr;
+  return in;
+}
 
+// Fuses the blocks of `slots`; with `key_buffers`, each thread also keeps its own smallest
+// Combined key per pixel.
+void fuse_blocks(TsdfMap& map, const std::vector<int>& slots, const FusionInputs& in,
+                 tbb::enumerable_thread_specific<std::vector<std::uint64_t>>* key_buffers,
+                 std::size_t pixels) {
+  kf_voxel_rgb* colors = in.color != nullptr ? map.colors() : nullptr;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, slots.size(), 16),
                     [&](const tbb::blocked_range<std::size_t>& range) {
+                      KeySink sink;
+                      if (key_buffers != nullptr) {
+                        std::vector<std::uint64_t>& mine = key_buffers->local();
+                        if (mine.size() != pixels) mine.assign(pixels, KF_COMBINED_NO_KEY);
+                        sink.keys = mine.data();
+                      }
                       for (std::size_t i = range.begin(); i < range.end(); ++i) {
                         const kf_hash_entry e = map.entries()[slots[i]];
                         kf_voxel_rgb* rgb =
                             colors != nullptr
                                 ? colors + static_cast<std::size_t>(e.ptr) * KF_BLOCK_VOXELS
                                 : nullptr;
-                        fuse_block(in, e, map.block(e.ptr), rgb);
+                        sink.slot = slots[i];
+                        fuse_block(in, e, map.block(e.ptr), rgb, sink);
                       }
                     });
+}
+
+}  // namespace
+
+void cpu_integrate_blocks(TsdfMap& map, const std::vector<int>& slots, const MapFrame& frame) {
+  fuse_blocks(map, slots, fusion_inputs(map, frame), nullptr, 0);
+}
+
+void cpu_integrate_blocks_with_keys(TsdfMap& map, const std::vector<int>& slots,
+                                    const MapFrame& frame, std::vector<std::uint64_t>& keys) {
+  const std::size_t pixels = static_cast<std::size_t>(frame.K.width) * frame.K.height;
+  tbb::enumerable_thread_specific<std::vector<std::uint64_t>> buffers;
+  fuse_blocks(map, slots, fusion_inputs(map, frame), &buffers, pixels);
+  // The minimum is the same whichever thread saw which voxel: merge the threads' keys.
+  keys.assign(pixels, KF_COMBINED_NO_KEY);
+  for (const std::vector<std::uint64_t>& mine : buffers)
+    for (std::size_t i = 0; i < pixels; ++i) keys[i] = std::min(keys[i], mine[i]);
 }
 
 }  // namespace kf

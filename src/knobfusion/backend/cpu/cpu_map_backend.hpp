@@ -26,6 +26,9 @@ class CpuMapBackend final : public MapBackend {
 
 // The loops themselves, exposed for tests and benchmarks.
 void cpu_integrate_blocks(TsdfMap& map, const std::vector<int>& slots, const MapFrame& frame);
+// The same, also leaving in `keys` each pixel's Combined selection key (shared/combined.h).
+void cpu_integrate_blocks_with_keys(TsdfMap& map, const std::vector<int>& slots,
+                                    const MapFrame& frame, std::vector<std::uint64_t>& keys);
 // Combined fuse + cast: the selection keys per pixel are kept in `keys` (reused across calls).
 void cpu_fuse_and_project(TsdfMap& map, const std::vector<int>& slots, const MapFrame& frame,
                           std::vector<std::uint64_t>& keys, RaycastResult& out);
