@@ -57,6 +57,12 @@ def plot_kernel(rows: pd.DataFrame, kernel: str, time_column: str, device: str,
         _scatter_with_front(ax, hz, y, "min", KERNEL_COLOURS.get(kernel, "tab:red"), title)
         ax.set_xlabel(f"Throughput (Hz) = 1000 / {time_column}")
         ax.set_ylabel(label)
+        ax.ticklabel_format(axis="y", useOffset=False)
+        if np.ptp(y.to_numpy()) <= 1e-6 * max(abs(float(y.max())), 1.0):
+            # All designs give the same value (ATE of kernels that do not change the result):
+            # show that value, not rounding noise around it.
+            centre = float(y.max())
+            ax.set_ylim(centre - 0.1 * max(abs(centre), 1e-3), centre + 0.1 * max(abs(centre), 1e-3))
         ax.grid(alpha=0.3)
     axes[0][0].legend(fontsize=8, loc="best")
     fig.suptitle(f"{title}: {len(ok)} designs ({device})", fontsize=10)

@@ -143,3 +143,19 @@ def test_knobfusion_dse_forwards_to_the_python_driver(kf_binary):
     assert r.returncode == 1 and "/no/such/space.json: cannot read the space file" in r.stderr
     r = subprocess.run([kf_binary, "dse", "--help"], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0 and "run,spaces,plan,export,status" in r.stdout
+
+
+def test_listed_designs_go_to_the_space_of_their_run_arguments():
+    from knobfusion_py.dse.worker import listed_design
+
+    plain, combined = space("baseline_cpu"), space("baseline_cpu_combined")
+    spaces = [plain, combined]
+    for text, expected in (("baseline:repeat=1", plain),
+                           ("baseline:repeat=1;args=--combined", combined)):
+        got, design = listed_design(spaces, text)
+        assert got is expected
+        assert got.canonical(design) == text
+    with pytest.raises(ValueError, match="arguments '--combined'"):
+        listed_design([plain], "baseline:repeat=1;args=--combined")
+    with pytest.raises(ValueError, match="no loaded space is for kernel 'icp'"):
+        listed_design(spaces, "icp:use_wi=1")

@@ -130,11 +130,7 @@ class Worker:
         return sampling.interleave(plans)
 
     def _listed(self, text: str) -> tuple[DesignSpace, tuple]:
-        prefix = text.split(":", 1)[0]
-        for space in self.c.spaces:
-            if prefix in (space.binary_kernel, space.kernel):
-                return space, space.parse_design(text)
-        raise ValueError(f"design '{text}': no loaded space is for kernel '{prefix}'")
+        return listed_design(self.c.spaces, text)
 
     def run(self) -> int:
         """Measures designs until the study is finished; returns how many this worker did."""
@@ -203,3 +199,21 @@ class Worker:
         self.study.tell(trial, state=optuna.trial.TrialState.FAIL)
         repaired = sampling.nearest_valid(space, design, self.c.seed + trial.number)
         self.study.enqueue_trial(optuna_study.params_of(space, repaired), skip_if_exists=True)
+
+
+def listed_design(spaces: list[DesignSpace], text: str) -> tuple[DesignSpace, tuple]:
+    """The space and design of one line of a --designs file. Several spaces can be for one
+    kernel (the CPU baselines with and without --combined): the design goes to the space whose
+    canonical string it is, extra run arguments (";args=...") included, so that no listed design
+    turns into another space's one."""
+    prefix = text.split(":", 1)[0]
+    candidates = [s for s in spaces if prefix in (s.binary_kernel, s.kernel)]
+    if not candidates:
+        raise ValueError(f"design '{text}': no loaded space is for kernel '{prefix}'")
+    wanted_args = text.split(";args=", 1)[1] if ";args=" in text else ""
+    for space in candidates:
+        if " ".join(space.run_args) == wanted_args:
+            return space, space.parse_design(text)
+    raise ValueError(f"design '{text}': no loaded space for kernel '{prefix}' runs with "
+                     f"arguments '{wanted_args}' (loaded: "
+                     + ", ".join(repr(" ".join(s.run_args)) for s in candidates) + ")")
