@@ -52,10 +52,17 @@ void fill_one_pixel_holes(const Image<Float4>& resolved, Image<Float4>& out) {
 // terms add nothing), so the depths are the same to the bit (tests/unit/cpu_backend).
 void cpu_splat_depths(const Image<float>& z_map, float fx, float voxel_m, float mu_m, int radius,
                       Image<float>& out) {
+  std::vector<float> z_pad, r_pad;
+  cpu_splat_depths(z_map, fx, voxel_m, mu_m, radius, out, z_pad, r_pad);
+}
+
+void cpu_splat_depths(const Image<float>& z_map, float fx, float voxel_m, float mu_m, int radius,
+                      Image<float>& out, std::vector<float>& z_pad, std::vector<float>& r_pad) {
   const int width = z_map.width(), height = z_map.height(), pw = width + 2 * radius;
   const float reach = 0.75f * fx * voxel_m;
   // Padded depth and radius maps (0 = no splat), the radius as the shared function computes it.
-  std::vector<float> z_pad(static_cast<std::size_t>(pw) * height, 0.f), r_pad(z_pad.size(), 0.f);
+  z_pad.assign(static_cast<std::size_t>(pw) * height, 0.f);
+  r_pad.assign(z_pad.size(), 0.f);
   tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& r) {
     for (int y = r.begin(); y < r.end(); ++y)
       for (int x = 0; x < width; ++x) {
@@ -108,11 +115,13 @@ namespace {
 
 // Footprint splatting (kf_combined_splat_depth): every pixel's point from the splatted depth.
 void splat_points(const Image<Float4>& resolved, const MapFrame& frame, const kf_map_params& params,
-                  int radius, Image<Float4>& out) {
+                  int radius, CpuCombinedScratch& scratch, Image<Float4>& out) {
   const int width = resolved.width(), height = resolved.height();
   const kf_pose T_C_W = to_kf_pose(frame.T_W_C.inverse()), T_W_C = to_kf_pose(frame.T_W_C);
   const kf_intrinsics K = to_kf_intrinsics(frame.K);
-  Image<float> z_map(width, height, 0.f), splatted;
+  Image<float>& z_map = scratch.z_map;
+  Image<float>& splatted = scratch.splatted;
+  z_map.resize(width, height, 0.f);
   tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& r) {
     for (int y = r.begin(); y < r.end(); ++y)
       for (int x = 0; x < width; ++x) {
@@ -120,7 +129,8 @@ void splat_points(const Image<Float4>& resolved, const MapFrame& frame, const kf
         z_map.at(x, y) = kf_combined_camera_depth(p.x, p.y, p.z, p.w, T_C_W);
       }
   });
-  cpu_splat_depths(z_map, K.fx, params.voxel_size_m, params.mu_m, radius, splatted);
+  cpu_splat_depths(z_map, K.fx, params.voxel_size_m, params.mu_m, radius, splatted, scratch.z_pad,
+                   scratch.r_pad);
   out.resize(width, height, Float4{});
   tbb::parallel_for(tbb::blocked_range<int>(0, height, 8), [&](const tbb::blocked_range<int>& r) {
     for (int y = r.begin(); y < r.end(); ++y)
@@ -139,13 +149,15 @@ void splat_points(const Image<Float4>& resolved, const MapFrame& frame, const kf
 }  // namespace
 
 void cpu_fuse_and_project(TsdfMap& map, const std::vector<int>& slots, const MapFrame& frame,
-                          std::vector<std::uint64_t>& keys, RaycastResult& out) {
+                          CpuCombinedScratch& scratch, RaycastResult& out) {
   const PinholeIntrinsics& K = frame.K;
-  cpu_integrate_blocks_with_keys(map, slots, frame, keys);
+  cpu_integrate_blocks_with_keys(map, slots, frame, scratch.thread_keys, scratch.keys);
+  const std::vector<std::uint64_t>& keys = scratch.keys;
 
   const kf_pose T_C_W = to_kf_pose(frame.T_W_C.inverse()), T_W_C = to_kf_pose(frame.T_W_C);
   const kf_map_params params = map.params();
-  Image<Float4> resolved(K.width, K.height, Float4{});
+  Image<Float4>& resolved = scratch.resolved;
+  resolved.resize(K.width, K.height, Float4{});
   tbb::parallel_for(
       tbb::blocked_range<int>(0, K.height, 8), [&](const tbb::blocked_range<int>& rows) {
         for (int y = rows.begin(); y < rows.end(); ++y)
@@ -160,7 +172,7 @@ void cpu_fuse_and_project(TsdfMap& map, const std::vector<int>& slots, const Map
   out.T_W_C = frame.T_W_C;
   const int splat_radius = map.config().combined_splat_radius_px;
   if (splat_radius > 0) {
-    splat_points(resolved, frame, params, splat_radius, out.points_W);
+    splat_points(resolved, frame, params, splat_radius, scratch, out.points_W);
   } else {
     fill_one_pixel_holes(resolved, out.points_W);
   }

@@ -243,14 +243,16 @@ void cpu_integrate_blocks(TsdfMap& map, const std::vector<int>& slots, const Map
   fuse_blocks(map, slots, fusion_inputs(map, frame), nullptr, 0);
 }
 
-void cpu_integrate_blocks_with_keys(TsdfMap& map, const std::vector<int>& slots,
-                                    const MapFrame& frame, std::vector<std::uint64_t>& keys) {
+void cpu_integrate_blocks_with_keys(
+    TsdfMap& map, const std::vector<int>& slots, const MapFrame& frame,
+    tbb::enumerable_thread_specific<std::vector<std::uint64_t>>& thread_keys,
+    std::vector<std::uint64_t>& keys) {
   const std::size_t pixels = static_cast<std::size_t>(frame.K.width) * frame.K.height;
-  tbb::enumerable_thread_specific<std::vector<std::uint64_t>> buffers;
-  fuse_blocks(map, slots, fusion_inputs(map, frame), &buffers, pixels);
+  for (std::vector<std::uint64_t>& mine : thread_keys) mine.assign(pixels, KF_COMBINED_NO_KEY);
+  fuse_blocks(map, slots, fusion_inputs(map, frame), &thread_keys, pixels);
   // The minimum is the same whichever thread saw which voxel: merge the threads' keys.
   keys.assign(pixels, KF_COMBINED_NO_KEY);
-  for (const std::vector<std::uint64_t>& mine : buffers)
+  for (const std::vector<std::uint64_t>& mine : thread_keys)
     for (std::size_t i = 0; i < pixels; ++i) keys[i] = std::min(keys[i], mine[i]);
 }
 

@@ -17,7 +17,7 @@ void CpuMapBackend::raycast(const PinholeIntrinsics& K, const Pose& T_W_C,
 }
 
 void CpuMapBackend::integrate_and_cast(const MapFrame& frame, RaycastResult& out) {
-  cpu_fuse_and_project(map_, allocator_.visible_slots(), frame, combined_keys_, out);
+  cpu_fuse_and_project(map_, allocator_.visible_slots(), frame, combined_, out);
   compute_point_map_normals(out);
 }
 
