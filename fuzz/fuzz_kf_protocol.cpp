@@ -26,11 +26,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case MessageType::kHello:
         if (Parsed<Hello> hello = parse_hello(payload, limits)) K = hello->K;
         break;
-      case MessageType::kFrame: parse_frame(payload, K, h->sequence, limits); break;
-      case MessageType::kResult: parse_result(payload, limits); break;
-      case MessageType::kHelloAck: parse_hello_ack(payload); break;
-      case MessageType::kError: parse_error(payload); break;
-      case MessageType::kBye: break;
+      case MessageType::kFrame:
+        parse_frame(payload, K, h->sequence, limits);
+        break;
+      case MessageType::kResult:
+        parse_result(payload, limits);
+        break;
+      case MessageType::kHelloAck:
+        parse_hello_ack(payload);
+        break;
+      case MessageType::kError:
+        parse_error(payload);
+        break;
+      case MessageType::kBye:
+        break;
     }
   }
   // Every payload parser also sees the raw input.

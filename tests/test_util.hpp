@@ -37,6 +37,8 @@ inline void write_text(const std::string& path, const std::string& text) {
 }
 
 // fr1/xyz from the shared data folder ($KF_DATA_DIR overrides).
-inline std::string tum_fr1_xyz_dir() { return shared_data_dir() + "/tum_fr1_xyz"; }
+inline std::string tum_fr1_xyz_dir() {
+  return shared_data_dir() + "/tum_fr1_xyz";
+}
 
 }  // namespace kf::test

@@ -28,7 +28,8 @@ struct ServeCommand {
 void execute(ServeCommand& cmd) {
   server::ServerOptions& o = cmd.server;
   o.session.config = cmd.settings.resolve();
-  o.session.config.combined_kernel = o.session.config.combined_kernel || o.session.backends.combined;
+  o.session.config.combined_kernel =
+      o.session.config.combined_kernel || o.session.backends.combined;
   o.session.backends.combined = o.session.config.combined_kernel;
   if (o.session.backends.map_backend.empty()) o.session.backends.map_backend = cmd.backend;
   if (o.session.backends.icp_backend.empty()) o.session.backends.icp_backend = cmd.backend;

@@ -8,11 +8,11 @@
 namespace kf {
 
 struct RgbdFrame {
-  std::size_t index = 0;       // position in its sequence
-  double timestamp_s = 0;      // depth timestamp
-  DepthImage depth_m;          // metres, 0 = no reading
+  std::size_t index = 0;            // position in its sequence
+  double timestamp_s = 0;           // depth timestamp
+  DepthImage depth_m;               // metres, 0 = no reading
   std::optional<ColorImage> color;  // registered to depth, same size, when available
-  std::string source;          // file the depth came from (for error messages), may be empty
+  std::string source;               // file the depth came from (for error messages), may be empty
 };
 
 }  // namespace kf

@@ -11,8 +11,8 @@ namespace kf {
 
 struct Mesh {
   std::vector<Eigen::Vector3f> vertices;
-  std::vector<Eigen::Vector3f> normals;    // empty or one per vertex
-  std::vector<Rgb8> colors;                // empty or one per vertex
+  std::vector<Eigen::Vector3f> normals;  // empty or one per vertex
+  std::vector<Rgb8> colors;              // empty or one per vertex
   // Vertex indices, counter-clockwise seen from outside (free space).
   std::vector<std::array<std::uint32_t, 3>> triangles;
 };

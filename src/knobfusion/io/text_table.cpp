@@ -53,9 +53,9 @@ double parse_finite_double(const std::string& path, const TextRow& row, std::siz
 void require_fields(const std::string& path, const TextRow& row, std::size_t count,
                     const char* layout) {
   if (row.fields.size() < count)
-    throw InputError(path, row.line,
-                     fmt::format("expected {} fields ({}), found {}", count, layout,
-                                 row.fields.size()));
+    throw InputError(
+        path, row.line,
+        fmt::format("expected {} fields ({}), found {}", count, layout, row.fields.size()));
 }
 
 }  // namespace kf

@@ -40,17 +40,17 @@ void write_tum_trajectory(const std::string& path, const Trajectory& trajectory)
   for (const StampedPose& p : trajectory) {
     const Eigen::Quaterniond q(p.T_W_C.linear());
     const Eigen::Vector3d t = p.T_W_C.translation();
-    std::fprintf(f.get(), "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", p.timestamp_s, t.x(),
-                 t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+    std::fprintf(f.get(), "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", p.timestamp_s, t.x(), t.y(),
+                 t.z(), q.x(), q.y(), q.z(), q.w());
   }
   if (std::ferror(f.get())) throw Error(fmt::format("{}: write error", path));
 }
 
 std::optional<Pose> interpolate_pose(const Trajectory& trajectory, double t, double max_gap_s) {
   if (trajectory.empty()) return std::nullopt;
-  const auto after = std::lower_bound(
-      trajectory.begin(), trajectory.end(), t,
-      [](const StampedPose& p, double time) { return p.timestamp_s < time; });
+  const auto after =
+      std::lower_bound(trajectory.begin(), trajectory.end(), t,
+                       [](const StampedPose& p, double time) { return p.timestamp_s < time; });
   if (after == trajectory.end()) {
     const StampedPose& last = trajectory.back();
     if (t - last.timestamp_s <= max_gap_s) return last.T_W_C;

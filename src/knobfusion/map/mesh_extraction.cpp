@@ -126,7 +126,8 @@ Mesh extract_mesh(const TsdfMap& map, const MeshOptions& options) {
       std::array<std::uint32_t, 3> tri;
       for (int k = 0; k < 3; ++k) {
         const EdgeVertex& v = local.corners[i + k];
-        auto [it, inserted] = index_of.try_emplace(v.key, static_cast<std::uint32_t>(mesh.vertices.size()));
+        auto [it, inserted] =
+            index_of.try_emplace(v.key, static_cast<std::uint32_t>(mesh.vertices.size()));
         if (inserted) {
           mesh.vertices.push_back(v.p_W);
           if (color) mesh.colors.push_back(v.color);

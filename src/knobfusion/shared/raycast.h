@@ -32,18 +32,19 @@ typedef struct {
   int index_cache; /* remember the last block looked up (paper: IndexCache) */
 } kf_ray_knobs;
 
-KF_FN float kf_read_sdf(KF_HASH_SPACE const kf_hash_entry* entries, KF_VOXEL_SPACE const kf_voxel* voxels,
-                        kf_map_params params, kf_float3 p, int interpolated, kf_block_cache* cache,
-                        int* found) {
+KF_FN float kf_read_sdf(KF_HASH_SPACE const kf_hash_entry* entries,
+                        KF_VOXEL_SPACE const kf_voxel* voxels, kf_map_params params, kf_float3 p,
+                        int interpolated, kf_block_cache* cache, int* found) {
   return interpolated ? kf_read_sdf_interpolated(entries, voxels, params, p, cache, found)
                       : kf_read_sdf_nearest(entries, voxels, params, p, cache, found);
 }
 
 /* Casts the ray of pixel (u, v) between camera depths z_start and z_end (metres). On a hit
  * returns 1 and the surface point in the world frame (metres). */
-KF_FN int kf_cast_ray(KF_HASH_SPACE const kf_hash_entry* entries, KF_VOXEL_SPACE const kf_voxel* voxels,
-                      kf_map_params params, kf_pose T_W_C, kf_intrinsics K, float u, float v,
-                      float z_start, float z_end, kf_ray_knobs knobs, kf_float3* p_W) {
+KF_FN int kf_cast_ray(KF_HASH_SPACE const kf_hash_entry* entries,
+                      KF_VOXEL_SPACE const kf_voxel* voxels, kf_map_params params, kf_pose T_W_C,
+                      kf_intrinsics K, float u, float v, float z_start, float z_end,
+                      kf_ray_knobs knobs, kf_float3* p_W) {
   const float inv_voxel = 1.0f / params.voxel_size_m;
   const kf_float3 s_W = kf_pose_apply(T_W_C, kf_backproject(K, u, v, z_start));
   const kf_float3 e_W = kf_pose_apply(T_W_C, kf_backproject(K, u, v, z_end));

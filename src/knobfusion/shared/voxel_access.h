@@ -9,8 +9,8 @@
 
 /* The voxel at integer voxel coordinates. `cache` may be 0 (no index cache). */
 KF_FN kf_voxel kf_read_voxel(KF_HASH_SPACE const kf_hash_entry* entries,
-                             KF_VOXEL_SPACE const kf_voxel* voxels, kf_map_params params, int vx, int vy,
-                             int vz, kf_block_cache* cache, int* found) {
+                             KF_VOXEL_SPACE const kf_voxel* voxels, kf_map_params params, int vx,
+                             int vy, int vz, kf_block_cache* cache, int* found) {
   const int bx = kf_block_of(vx), by = kf_block_of(vy), bz = kf_block_of(vz);
   int ptr;
   if (cache != 0 && cache->bx == bx && cache->by == by && cache->bz == bz) {
@@ -37,8 +37,8 @@ KF_FN kf_voxel kf_read_voxel(KF_HASH_SPACE const kf_hash_entry* entries,
 
 /* sdf (fraction of mu) of the voxel nearest to p (voxel units). */
 KF_FN float kf_read_sdf_nearest(KF_HASH_SPACE const kf_hash_entry* entries,
-                                KF_VOXEL_SPACE const kf_voxel* voxels, kf_map_params params, kf_float3 p,
-                                kf_block_cache* cache, int* found) {
+                                KF_VOXEL_SPACE const kf_voxel* voxels, kf_map_params params,
+                                kf_float3 p, kf_block_cache* cache, int* found) {
   const kf_voxel v =
       kf_read_voxel(entries, voxels, params, (int)KF_FLOOR(p.x + 0.5f), (int)KF_FLOOR(p.y + 0.5f),
                     (int)KF_FLOOR(p.z + 0.5f), cache, found);

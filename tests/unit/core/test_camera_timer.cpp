@@ -36,7 +36,9 @@ TEST(Timer, SummaryMedianAndP95) {
   EXPECT_DOUBLE_EQ(s.max_ms, 100);
 }
 
-TEST(Timer, EmptySummaryIsZero) { EXPECT_EQ(summarize({}).count, 0u); }
+TEST(Timer, EmptySummaryIsZero) {
+  EXPECT_EQ(summarize({}).count, 0u);
+}
 
 }  // namespace
 }  // namespace kf
