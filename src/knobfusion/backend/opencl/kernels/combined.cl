@@ -25,12 +25,13 @@
 #endif
 
 #if KF_SDF_RACE
-#define KF_KEEP_MIN(keys, pixel, key) \
-  do {                                \
+#define KF_KEEP_MIN(keys, pixel, key)                 \
+  do {                                                \
     if ((key) < (keys)[pixel]) (keys)[pixel] = (key); \
   } while (0)
 #else
-#define KF_KEEP_MIN(keys, pixel, key) atom_min((volatile KF_KEYS_SPACE kf_ulong*)&(keys)[pixel], (key))
+#define KF_KEEP_MIN(keys, pixel, key) \
+  atom_min((volatile KF_KEYS_SPACE kf_ulong*)&(keys)[pixel], (key))
 #endif
 
 #define KF_AFTER_UPDATE(keys, pixel, eta, sdf, slot, index)                                   \
@@ -55,11 +56,13 @@
 
 /* Launch geometry: as Depth Fusion's (fusion.cl). `keys_global` must hold KF_COMBINED_NO_KEY
  * everywhere before the launch. */
-__kernel KF_COMBINED_ATTRS void combined(__global const float* depth_global, __global const int* visible_slots,
-                                         int num_visible, __global const kf_hash_entry* entries,
+__kernel KF_COMBINED_ATTRS void combined(__global const float* depth_global,
+                                         __global const int* visible_slots, int num_visible,
+                                         __global const kf_hash_entry* entries,
                                          __global kf_voxel* voxels, kf_intrinsics K, kf_pose T_C_W,
                                          kf_map_params params, __global const uchar* color,
-                                         __global kf_voxel_rgb* colors, __global kf_ulong* keys_global) {
+                                         __global kf_voxel_rgb* colors,
+                                         __global kf_ulong* keys_global) {
   KF_IMAGE_SIZE(K);
   KF_DECLARE_DEPTH(depth_global);
 #if KF_SDF_LOCAL
@@ -71,18 +74,19 @@ __kernel KF_COMBINED_ATTRS void combined(__global const float* depth_global, __g
   __global kf_ulong* keys = keys_global;
 #endif
   KF_DECLARE_BLOCK_CACHES();
-  fuse_visible_blocks(visible_slots, num_visible, entries, voxels, cache_in, cache_out, depth, K, T_C_W, params,
-                      color, colors, keys);
+  fuse_visible_blocks(visible_slots, num_visible, entries, voxels, cache_in, cache_out, depth, K,
+                      T_C_W, params, color, colors, keys);
 #if KF_SDF_LOCAL
   barrier(CLK_LOCAL_MEM_FENCE);
-  for (int i = (int)get_local_id(0); i < KF_WIDTH * KF_HEIGHT; i += (int)get_local_size(0)) keys_global[i] = keys[i];
+  for (int i = (int)get_local_id(0); i < KF_WIDTH * KF_HEIGHT; i += (int)get_local_size(0))
+    keys_global[i] = keys[i];
 #endif
 }
 
 /* Pixel keys to the (unfilled) point map. */
 __kernel void combined_resolve(__global const kf_ulong* keys, __global const kf_hash_entry* entries,
-                               __global const kf_voxel* voxels, kf_map_params params, kf_pose T_C_W, kf_pose T_W_C,
-                               int width, int height, __global float4* points) {
+                               __global const kf_voxel* voxels, kf_map_params params, kf_pose T_C_W,
+                               kf_pose T_W_C, int width, int height, __global float4* points) {
   const int x = (int)get_global_id(0), y = (int)get_global_id(1);
   if (x >= width || y >= height) return;
   kf_float3 p;
@@ -93,7 +97,8 @@ __kernel void combined_resolve(__global const kf_ulong* keys, __global const kf_
 }
 
 /* One-pixel holes from their 3x3 neighbourhood (shared/combined.h kf_combined_fill). */
-__kernel void combined_fill(__global const float4* points, __global float4* filled, int width, int height) {
+__kernel void combined_fill(__global const float4* points, __global float4* filled, int width,
+                            int height) {
   const int x = (int)get_global_id(0), y = (int)get_global_id(1);
   if (x >= width || y >= height) return;
   const float4 c = points[x + y * width];

@@ -11,7 +11,7 @@
  * loop structure and memory traffic. */
 #define KF_KEYS_SPACE __global
 #define KF_AFTER_UPDATE(keys, pixel, eta, sdf, slot, index) \
-  do {                                                       \
+  do {                                                      \
   } while (0)
 #include "knobfusion/backend/opencl/kernels/fusion_body.h"
 
@@ -20,7 +20,8 @@
 #elif KF_ENTRYID_LOOP == 1
 #define KF_FUSE_ATTRS KF_ATTR_WG_SIZE(KF_ENTRYID_NUM_WI)
 #elif KF_XYZ_LOOP == 1
-#define KF_FUSE_ATTRS KF_ATTR_WG_SIZE(KF_BLOCK_VOXELS) KF_ATTR_COMPUTE_UNITS(KF_COMPUTE_UNITS) KF_ATTR_SIMD(KF_SIMD)
+#define KF_FUSE_ATTRS \
+  KF_ATTR_WG_SIZE(KF_BLOCK_VOXELS) KF_ATTR_COMPUTE_UNITS(KF_COMPUTE_UNITS) KF_ATTR_SIMD(KF_SIMD)
 #else
 #define KF_FUSE_ATTRS KF_ATTR_WG_SIZE(1) KF_ATTR_COMPUTE_UNITS(KF_COMPUTE_UNITS)
 #endif
@@ -29,14 +30,14 @@
  *   entryid 0, xyz 0: global 1, local 1        entryid 0, xyz 1: global 512, local 512
  *   entryid 1:        global roundup(n, NUM_WI), local NUM_WI
  *   entryid 2, xyz 0: global n, local 1         entryid 2, xyz 1: global n * 512, local 512 */
-__kernel KF_FUSE_ATTRS void fuse(__global const float* depth_global, __global const int* visible_slots,
-                                 int num_visible, __global const kf_hash_entry* entries,
-                                 __global kf_voxel* voxels, kf_intrinsics K, kf_pose T_C_W,
-                                 kf_map_params params, __global const uchar* color,
-                                 __global kf_voxel_rgb* colors) {
+__kernel KF_FUSE_ATTRS void fuse(__global const float* depth_global,
+                                 __global const int* visible_slots, int num_visible,
+                                 __global const kf_hash_entry* entries, __global kf_voxel* voxels,
+                                 kf_intrinsics K, kf_pose T_C_W, kf_map_params params,
+                                 __global const uchar* color, __global kf_voxel_rgb* colors) {
   KF_IMAGE_SIZE(K);
   KF_DECLARE_DEPTH(depth_global);
   KF_DECLARE_BLOCK_CACHES();
-  fuse_visible_blocks(visible_slots, num_visible, entries, voxels, cache_in, cache_out, depth, K, T_C_W, params,
-                      color, colors, 0);
+  fuse_visible_blocks(visible_slots, num_visible, entries, voxels, cache_in, cache_out, depth, K,
+                      T_C_W, params, color, colors, 0);
 }

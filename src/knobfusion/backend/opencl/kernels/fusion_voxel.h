@@ -16,7 +16,8 @@
 
 /* The pixel whose depth updates voxel (vx, vy, vz), with eta = depth - z; -1 when none. */
 inline int kf_observe_voxel(KF_DEPTH_SPACE const float* depth, kf_intrinsics K, kf_pose T_C_W,
-                            kf_map_params params, int vx, int vy, int vz, float* eta, float* z_out) {
+                            kf_map_params params, int vx, int vy, int vz, float* eta,
+                            float* z_out) {
   const kf_float3 p_W = kf_f3((float)vx * params.voxel_size_m, (float)vy * params.voxel_size_m,
                               (float)vz * params.voxel_size_m);
   float z_C;

@@ -21,10 +21,12 @@
 #define KF_HIDX(i, j) ((i) * ((i) + 1) / 2 + (j))
 
 /* One pixel's weighted terms into t[30]; returns 0 when the pixel has no match. */
-inline int pixel_terms(int x, int y, __global const float* depth, __global const float4* depth_normals,
-                       int use_normals, kf_intrinsics K, kf_pose T_W_C, kf_pose T_V_W, kf_intrinsics K_V,
-                       __global const kf_float4* model_points, __global const kf_float4* model_normals,
-                       kf_icp_params params, float huber_delta, int rotation_only, float* t) {
+inline int pixel_terms(int x, int y, __global const float* depth,
+                       __global const float4* depth_normals, int use_normals, kf_intrinsics K,
+                       kf_pose T_W_C, kf_pose T_V_W, kf_intrinsics K_V,
+                       __global const kf_float4* model_points,
+                       __global const kf_float4* model_normals, kf_icp_params params,
+                       float huber_delta, int rotation_only, float* t) {
   const float d = depth[x + y * K.width];
   if (!(d > 0.0f)) return 0;
   kf_float4 n_C;
@@ -38,7 +40,8 @@ inline int pixel_terms(int x, int y, __global const float* depth, __global const
   }
   float J[6], r;
   const kf_float3 p_C = kf_backproject(K, (float)x, (float)y, d);
-  if (!kf_icp_point_term(p_C, n_C, T_W_C, T_V_W, K_V, model_points, model_normals, params, J, &r)) return 0;
+  if (!kf_icp_point_term(p_C, n_C, T_W_C, T_V_W, K_V, model_points, model_normals, params, J, &r))
+    return 0;
   const float w = kf_huber_weight(r, huber_delta);
 #if KF_BRANCH
   const int first = rotation_only ? 3 : 0;
@@ -52,7 +55,8 @@ inline int pixel_terms(int x, int y, __global const float* depth, __global const
 #endif
   for (int i = 0; i < 6; ++i) {
     const float wj = w * J[i];
-    for (int j = 0; j <= i; ++j) t[KF_H + KF_HIDX(i, j)] = (i >= first && j >= first) ? wj * J[j] : 0.0f;
+    for (int j = 0; j <= i; ++j)
+      t[KF_H + KF_HIDX(i, j)] = (i >= first && j >= first) ? wj * J[j] : 0.0f;
   }
 #if KF_NABLA_UNROLL
   KF_UNROLL(6)
@@ -96,10 +100,12 @@ inline void accumulate(float sums[KF_SHIFT_REGISTER][KF_ICP_TERMS], const float*
 
 /* Launch: KF_USE_WI = 0: global 1, local 1 (one partial); 1: global groups * KF_WG_SIZE,
  * local KF_WG_SIZE (one partial per group). partials holds KF_ICP_TERMS floats per partial. */
-__kernel KF_ICP_ATTRS void icp_terms(__global const float* depth, __global const float4* depth_normals, int use_normals,
-                                     kf_intrinsics K, kf_pose T_W_C, kf_pose T_V_W, kf_intrinsics K_V,
-                                     __global const kf_float4* model_points, __global const kf_float4* model_normals,
-                                     kf_icp_params params, float huber_delta, int rotation_only,
+__kernel KF_ICP_ATTRS void icp_terms(__global const float* depth,
+                                     __global const float4* depth_normals, int use_normals,
+                                     kf_intrinsics K, kf_pose T_W_C, kf_pose T_V_W,
+                                     kf_intrinsics K_V, __global const kf_float4* model_points,
+                                     __global const kf_float4* model_normals, kf_icp_params params,
+                                     float huber_delta, int rotation_only,
                                      __global float* partials) {
   params.interpolate_points = KF_POINT_INTERPOLATION;
   params.interpolate_normals = KF_NORMAL_INTERPOLATION;
@@ -120,8 +126,8 @@ __kernel KF_ICP_ATTRS void icp_terms(__global const float* depth, __global const
   for (int y = gid; y < K.height; y += gsize)
     for (int x = 0; x < K.width; ++x) {
 #endif
-    if (pixel_terms(x, y, depth, depth_normals, use_normals, K, T_W_C, T_V_W, K_V, model_points, model_normals, params,
-                    huber_delta, rotation_only, t)) {
+    if (pixel_terms(x, y, depth, depth_normals, use_normals, K, T_W_C, T_V_W, K_V, model_points,
+                    model_normals, params, huber_delta, rotation_only, t)) {
       accumulate(sums, t, slot);
       slot = slot + 1 == KF_SHIFT_REGISTER ? 0 : slot + 1;
     }
@@ -136,11 +142,13 @@ __kernel KF_ICP_ATTRS void icp_terms(__global const float* depth, __global const
   barrier(CLK_LOCAL_MEM_FENCE);
   for (int stride = KF_WG_SIZE / 2; stride > 0; stride /= 2) {
     if (lid < stride)
-      for (int k = 0; k < KF_ICP_TERMS; ++k) scratch[lid * KF_ICP_TERMS + k] += scratch[(lid + stride) * KF_ICP_TERMS + k];
+      for (int k = 0; k < KF_ICP_TERMS; ++k)
+        scratch[lid * KF_ICP_TERMS + k] += scratch[(lid + stride) * KF_ICP_TERMS + k];
     barrier(CLK_LOCAL_MEM_FENCE);
   }
   if (lid == 0)
-    for (int k = 0; k < KF_ICP_TERMS; ++k) partials[get_group_id(0) * KF_ICP_TERMS + k] = scratch[k];
+    for (int k = 0; k < KF_ICP_TERMS; ++k)
+      partials[get_group_id(0) * KF_ICP_TERMS + k] = scratch[k];
 #else
   for (int k = 0; k < KF_ICP_TERMS; ++k) partials[k] = sums[0][k];
 #endif

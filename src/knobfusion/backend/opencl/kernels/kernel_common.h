@@ -30,9 +30,9 @@
 /* HardcodeSize: the image size as compile-time constants (the host passes KF_WIDTH and
  * KF_HEIGHT); otherwise the intrinsics argument's. */
 #if defined(KF_HARDCODE_SIZE) && KF_HARDCODE_SIZE
-#define KF_IMAGE_SIZE(K) \
-  do {                   \
-    (K).width = KF_WIDTH;  \
+#define KF_IMAGE_SIZE(K)    \
+  do {                      \
+    (K).width = KF_WIDTH;   \
     (K).height = KF_HEIGHT; \
   } while (0)
 #else

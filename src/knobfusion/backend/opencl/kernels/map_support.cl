@@ -12,8 +12,8 @@ __kernel void scatter_entries(__global kf_hash_entry* entries, __global const in
 }
 
 /* Empties the voxels (and colours) of newly allocated pool blocks. */
-__kernel void init_blocks(__global kf_voxel* voxels, __global kf_voxel_rgb* colors, __global const int* blocks,
-                          int n, int with_color) {
+__kernel void init_blocks(__global kf_voxel* voxels, __global kf_voxel_rgb* colors,
+                          __global const int* blocks, int n, int with_color) {
   const int i = (int)get_global_id(0);
   if (i >= n * KF_BLOCK_VOXELS) return;
   const int index = blocks[i / KF_BLOCK_VOXELS] * KF_BLOCK_VOXELS + i % KF_BLOCK_VOXELS;
@@ -28,16 +28,20 @@ __kernel void init_blocks(__global kf_voxel* voxels, __global kf_voxel_rgb* colo
   }
 }
 
-inline kf_float3 xyz4(float4 v) { return kf_f3(v.x, v.y, v.z); }
+inline kf_float3 xyz4(float4 v) {
+  return kf_f3(v.x, v.y, v.z);
+}
 
 /* The CPU backend's compute_point_map_normals: 4-neighbour cross product, border = invalid. */
-__kernel void point_normals(__global const float4* points, __global float4* normals, int width, int height) {
+__kernel void point_normals(__global const float4* points, __global float4* normals, int width,
+                            int height) {
   const int x = (int)get_global_id(0), y = (int)get_global_id(1);
   if (x >= width || y >= height) return;
   float4 out = (float4)(0.0f, 0.0f, 0.0f, 0.0f);
   if (x > 0 && y > 0 && x < width - 1 && y < height - 1) {
     const int i = x + y * width;
-    const float4 c = points[i], l = points[i - 1], r = points[i + 1], u = points[i - width], d = points[i + width];
+    const float4 c = points[i], l = points[i - 1], r = points[i + 1], u = points[i - width],
+                 d = points[i + width];
     kf_float3 n;
     if (c.w > 0.0f && l.w > 0.0f && r.w > 0.0f && u.w > 0.0f && d.w > 0.0f &&
         kf_point_map_normal(xyz4(l), xyz4(r), xyz4(u), xyz4(d), &n))

@@ -23,9 +23,11 @@
 /* The near plane of a ray that does not start from the range image (CPU backend: the same). */
 #define KF_RAY_NEAR_M 0.05f
 
-inline void cast_pixel(int x, int y, KF_HASH_SPACE const kf_hash_entry* entries, KF_VOXEL_SPACE const kf_voxel* voxels,
-                       kf_map_params params, kf_pose T_W_C, kf_intrinsics K, __global const float* range_min,
-                       __global const float* range_max, int tiles_x, float max_depth_m, __global float4* points) {
+inline void cast_pixel(int x, int y, KF_HASH_SPACE const kf_hash_entry* entries,
+                       KF_VOXEL_SPACE const kf_voxel* voxels, kf_map_params params, kf_pose T_W_C,
+                       kf_intrinsics K, __global const float* range_min,
+                       __global const float* range_max, int tiles_x, float max_depth_m,
+                       __global float4* points) {
   const int tile = (y / 8) * tiles_x + x / 8; /* kRangeTile = 8 */
   const float lo = range_min[tile], hi = range_max[tile];
   float4 out = (float4)(0.0f, 0.0f, 0.0f, 0.0f);
@@ -37,7 +39,8 @@ inline void cast_pixel(int x, int y, KF_HASH_SPACE const kf_hash_entry* entries,
     knobs.refine = KF_REFINE;
     knobs.index_cache = KF_INDEX_CACHE;
     kf_float3 p_W;
-    if (kf_cast_ray(entries, voxels, params, T_W_C, K, (float)x, (float)y, z_start, z_end, knobs, &p_W))
+    if (kf_cast_ray(entries, voxels, params, T_W_C, K, (float)x, (float)y, z_start, z_end, knobs,
+                    &p_W))
       out = (float4)(p_W.x, p_W.y, p_W.z, 1.0f);
   }
   points[x + y * K.width] = out;
@@ -49,18 +52,22 @@ inline void cast_pixel(int x, int y, KF_HASH_SPACE const kf_hash_entry* entries,
 #define KF_RAYCAST_ATTRS KF_ATTR_SINGLE_WI
 #endif
 
-__kernel KF_RAYCAST_ATTRS void raycast(KF_HASH_SPACE const kf_hash_entry* entries, KF_VOXEL_SPACE const kf_voxel* voxels,
-                                       kf_map_params params, kf_pose T_W_C, kf_intrinsics K,
-                                       __global const float* range_min, __global const float* range_max,
-                                       int tiles_x, float max_depth_m, __global float4* points) {
+__kernel KF_RAYCAST_ATTRS void raycast(KF_HASH_SPACE const kf_hash_entry* entries,
+                                       KF_VOXEL_SPACE const kf_voxel* voxels, kf_map_params params,
+                                       kf_pose T_W_C, kf_intrinsics K,
+                                       __global const float* range_min,
+                                       __global const float* range_max, int tiles_x,
+                                       float max_depth_m, __global float4* points) {
   KF_IMAGE_SIZE(K);
 #if KF_USE_WI
   const int x = (int)get_global_id(0), y = (int)get_global_id(1);
   if (x < K.width && y < K.height)
-    cast_pixel(x, y, entries, voxels, params, T_W_C, K, range_min, range_max, tiles_x, max_depth_m, points);
+    cast_pixel(x, y, entries, voxels, params, T_W_C, K, range_min, range_max, tiles_x, max_depth_m,
+               points);
 #else
   for (int y = 0; y < K.height; ++y)
     for (int x = 0; x < K.width; ++x)
-      cast_pixel(x, y, entries, voxels, params, T_W_C, K, range_min, range_max, tiles_x, max_depth_m, points);
+      cast_pixel(x, y, entries, voxels, params, T_W_C, K, range_min, range_max, tiles_x,
+                 max_depth_m, points);
 #endif
 }
