@@ -20,6 +20,7 @@
 #include "knobfusion/pipeline/preprocess.hpp"
 #include "knobfusion/tracking/depth_pyramid.hpp"
 #include "knobfusion/tracking/icp_tracker.hpp"
+#include "thread_limited_main.hpp"
 
 namespace {
 
@@ -228,16 +229,6 @@ KF_STAGE_BENCHMARK(BM_Track);
 
 }  // namespace
 
-// KF_THREADS=n limits TBB to n threads (KF_THREADS=1: the CPU cost of each stage, which a
-// loaded machine disturbs far less than the wall time of two threads).
 int main(int argc, char** argv) {
-  const char* threads = std::getenv("KF_THREADS");
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                                  threads != nullptr ? std::max(1, std::atoi(threads))
-                                                     : tbb::this_task_arena::max_concurrency());
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return kf::bench::run_with_thread_limit(argc, argv);
 }

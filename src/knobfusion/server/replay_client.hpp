@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "knobfusion/core/sequence.hpp"
+#include "knobfusion/core/timer.hpp"
 #include "knobfusion/server/kf_protocol.hpp"
 #include "knobfusion/server/socket.hpp"
 
@@ -65,5 +66,9 @@ void write_latency_csv(const std::string& path, const ReplaySummary& summary);
 // else i times the sequence's nominal period.
 double replay_offset_s(const Sequence& sequence, std::size_t first, std::size_t i,
                        double first_timestamp_s, double timestamp_s);
+
+// At the real rate: sleeps until frame i is due (base_ms on `clock` plus its replay offset).
+void wait_until_due(const Stopwatch& clock, double base_ms, const Sequence& sequence,
+                    std::size_t first, std::size_t i, double first_timestamp_s, double timestamp_s);
 
 }  // namespace kf::server

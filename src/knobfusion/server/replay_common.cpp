@@ -1,8 +1,10 @@
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <thread>
 
 #include "knobfusion/core/error.hpp"
 #include "knobfusion/core/timer.hpp"
@@ -36,6 +38,15 @@ double replay_offset_s(const Sequence& sequence, std::size_t first, std::size_t 
   const double by_timestamp = timestamp_s - first_timestamp_s;
   const double by_period = static_cast<double>(i - first) * sequence.frame_period_s();
   return std::isfinite(by_timestamp) && by_timestamp >= 0 && i > first ? by_timestamp : by_period;
+}
+
+void wait_until_due(const Stopwatch& clock, double base_ms, const Sequence& sequence,
+                    std::size_t first, std::size_t i, double first_timestamp_s,
+                    double timestamp_s) {
+  const double due_ms =
+      base_ms + 1000 * replay_offset_s(sequence, first, i, first_timestamp_s, timestamp_s);
+  const double wait_ms = due_ms - clock.elapsed_ms();
+  if (wait_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(wait_ms));
 }
 
 }  // namespace kf::server

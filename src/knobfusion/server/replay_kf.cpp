@@ -122,14 +122,8 @@ ReplaySummary replay_kf(const Sequence& sequence, const ReplayOptions& o) {
         if (i == first) first_timestamp_s = frame.timestamp_s;
         const Bytes message = encode_frame(frame, i, o.encoding);
         if (base_ms < 0) base_ms = clock.elapsed_ms();
-        if (o.real_rate) {
-          const double due_ms =
-              base_ms +
-              1000 * replay_offset_s(sequence, first, i, first_timestamp_s, frame.timestamp_s);
-          const double wait_ms = due_ms - clock.elapsed_ms();
-          if (wait_ms > 0)
-            std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(wait_ms));
-        }
+        if (o.real_rate)
+          wait_until_due(clock, base_ms, sequence, first, i, first_timestamp_s, frame.timestamp_s);
         recorder.sent(i, clock.elapsed_ms());
         send(s, message);
         if (lockstep) {

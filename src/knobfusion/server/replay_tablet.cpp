@@ -121,14 +121,8 @@ ReplaySummary replay_tablet(const Sequence& sequence, const ReplayOptions& o) {
       const Bytes message = encode_points(points);
       if (i == first) first_timestamp_s = frame.timestamp_s;
       if (base_ms < 0) base_ms = clock.elapsed_ms();
-      if (o.real_rate) {
-        const double due_ms =
-            base_ms +
-            1000 * replay_offset_s(sequence, first, i, first_timestamp_s, frame.timestamp_s);
-        const double wait_ms = due_ms - clock.elapsed_ms();
-        if (wait_ms > 0)
-          std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(wait_ms));
-      }
+      if (o.real_rate)
+        wait_until_due(clock, base_ms, sequence, first, i, first_timestamp_s, frame.timestamp_s);
       const double sent_ms = clock.elapsed_ms();
       rec.sent_s = sent_ms / 1000;
       IoStatus st = write_all(s, message, 30.0);

@@ -58,15 +58,19 @@ KF_FN int kf_combined_resolve(kf_ulong key, KF_GLOBAL const kf_hash_entry* entri
   return 1;
 }
 
-/* The host's post-pass of the paper: a pixel without a point whose 3x3 neighbourhood has at
- * least 4 gets their mean (the voxels are sparser than the pixels up close). `n` points and
- * validity flags of the 8 neighbours are passed in. */
-KF_FN int kf_combined_fill(const kf_float3* neighbours, const int* valid, kf_float3* out) {
+/* The host's post-pass of the paper: a pixel (x, y) of the point map (w > 0: a point) without
+ * a point whose 3x3 neighbourhood has at least 4 gets their mean (the voxels are sparser than
+ * the pixels up close); border pixels are left alone. Returns 1 and writes *out when filled. */
+KF_FN int kf_combined_fill_hole(KF_GLOBAL const kf_float4* points, int width, int height, int x,
+                                int y, kf_float3* out) {
+  if (points[x + y * width].w > 0.0f || x < 1 || y < 1 || x > width - 2 || y > height - 2) return 0;
   kf_float3 sum = kf_f3(0.0f, 0.0f, 0.0f);
   int count = 0;
-  for (int i = 0; i < 8; ++i)
-    if (valid[i]) {
-      sum = kf_add3(sum, neighbours[i]);
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const kf_float4 q = points[x + dx + (y + dy) * width];
+      if ((dx == 0 && dy == 0) || !(q.w > 0.0f)) continue;
+      sum = kf_add3(sum, kf_f3(q.x, q.y, q.z));
       ++count;
     }
   if (count < 4) return 0;

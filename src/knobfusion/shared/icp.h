@@ -15,11 +15,6 @@
 #include "knobfusion/shared/projection.h"
 #include "knobfusion/shared/types.h"
 
-/* Model maps hold world-frame points and normals as float4 (x, y, z, w): w > 0 valid. */
-typedef struct {
-  float x, y, z, w;
-} kf_float4;
-
 KF_FN kf_float3 kf_xyz(kf_float4 v) {
   return kf_f3(v.x, v.y, v.z);
 }

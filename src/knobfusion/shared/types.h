@@ -17,6 +17,11 @@ typedef struct {
   float x, y, z;
 } kf_float3;
 
+/* Point and normal maps hold world-frame vectors as float4 (x, y, z, w): w > 0 valid. */
+typedef struct {
+  float x, y, z, w;
+} kf_float4;
+
 /* A rigid transform as a row-major 3x4 matrix [R | t]: p' = R p + t. */
 typedef struct {
   float m[12];

@@ -102,14 +102,19 @@ TEST(CombinedOverFrames, Fr1CloseRangeFootprintSplatKeepsTheModelDense) {
     GTEST_SKIP() << "TUM fr1/xyz not found at " << test::tum_fr1_xyz_dir();
   const auto paper = fr1_coverage(0, 40), splat = fr1_coverage(3, 40);
   ASSERT_EQ(paper.size(), splat.size());
-  double paper_min_normals = 1, splat_min_points = 1, splat_min_normals = 1;
+  double paper_min_points = 1, paper_min_normals = 1, splat_min_points = 1, splat_min_normals = 1;
   for (std::size_t i = 0; i < splat.size(); ++i) {
+    paper_min_points = std::min(paper_min_points, paper[i].first);
     paper_min_normals = std::min(paper_min_normals, paper[i].second);
     splat_min_points = std::min(splat_min_points, splat[i].first);
     splat_min_normals = std::min(splat_min_normals, splat[i].second);
   }
-  std::printf("min over 40 frames: paper fill normals %.3f; splat points %.3f normals %.3f\n",
-              paper_min_normals, splat_min_points, splat_min_normals);
+  // The figures docs/knobs.md quotes.
+  std::printf(
+      "paper fill: frame 0 points %.3f normals %.3f; min over 40 frames points %.3f "
+      "normals %.3f\nsplat: min over 40 frames points %.3f normals %.3f\n",
+      paper[0].first, paper[0].second, paper_min_points, paper_min_normals, splat_min_points,
+      splat_min_normals);
   EXPECT_LT(paper_min_normals, 0.3);  // measured 0.16: why --combined-splat 0 loses tracking
   EXPECT_GT(splat_min_points, 0.9);
   EXPECT_GT(splat_min_normals, 0.8);

@@ -26,33 +26,40 @@ class CombinedParity : public ::testing::TestWithParam<KnobSet> {};
 TEST_P(CombinedParity, MatchesTheCpuBackend) {
   KF_REQUIRE_OPENCL();
   const bool races = GetParam().get("sdf_race") == 1;
-  for (const test::ParityScene* scene : test::parity_scenes()) {
-    CpuMapBackend cpu(test::parity_map_config());
-    RaycastResult expected;
-    fuse_and_project(cpu, *scene, expected);
-    OpenClMapKnobs knobs;
-    knobs.combined = GetParam();
-    OpenClMapBackend device(test::parity_map_config(), test::parity_device(), knobs, scene->K.width,
-                            scene->K.height);
-    RaycastResult got;
-    fuse_and_project(device, *scene, got);
-    device.sync_to_host();
+  // Both post-passes (the footprint splat, the paper's one-pixel fill); the fill only for the
+  // race-free designs, whose point maps must match to the bit.
+  for (int splat_radius_px : {3, 0})
+    for (const test::ParityScene* scene : test::parity_scenes()) {
+      if (splat_radius_px == 0 && races) continue;
+      MapConfig config = test::parity_map_config();
+      config.combined_splat_radius_px = splat_radius_px;
+      const std::string where = scene->name + " splat " + std::to_string(splat_radius_px);
+      CpuMapBackend cpu(config);
+      RaycastResult expected;
+      fuse_and_project(cpu, *scene, expected);
+      OpenClMapKnobs knobs;
+      knobs.combined = GetParam();
+      OpenClMapBackend device(config, test::parity_device(), knobs, scene->K.width,
+                              scene->K.height);
+      RaycastResult got;
+      fuse_and_project(device, *scene, got);
+      device.sync_to_host();
 
-    const test::VoxelDiff v = test::compare_voxels(cpu.map(), device.map());
-    EXPECT_TRUE(v.same_blocks) << scene->name;
-    EXPECT_LE(v.max_sdf, 1) << scene->name;
-    EXPECT_EQ(v.max_weight, 0) << scene->name;
-    const test::PointDiff p = test::compare_points(expected.points_W, got.points_W, 1e-5);
-    EXPECT_GT(p.hits_a, 1000) << scene->name;
-    if (!races) {
-      EXPECT_EQ(p.hit_mismatch, 0) << scene->name;
-      EXPECT_EQ(p.far_points, 0) << scene->name << " max distance " << p.max_distance_m;
-    } else {
-      // A race keeps another candidate voxel of the same pixel: within the truncation band.
-      EXPECT_LT(p.hit_mismatch + p.far_points, p.hits_a / 20) << scene->name;
-      EXPECT_LT(p.max_distance_m, 0.1) << scene->name;
+      const test::VoxelDiff v = test::compare_voxels(cpu.map(), device.map());
+      EXPECT_TRUE(v.same_blocks) << where;
+      EXPECT_LE(v.max_sdf, 1) << where;
+      EXPECT_EQ(v.max_weight, 0) << where;
+      const test::PointDiff p = test::compare_points(expected.points_W, got.points_W, 1e-5);
+      EXPECT_GT(p.hits_a, 1000) << where;
+      if (!races) {
+        EXPECT_EQ(p.hit_mismatch, 0) << where;
+        EXPECT_EQ(p.far_points, 0) << where << " max distance " << p.max_distance_m;
+      } else {
+        // A race keeps another candidate voxel of the same pixel: within the truncation band.
+        EXPECT_LT(p.hit_mismatch + p.far_points, p.hits_a / 20) << where;
+        EXPECT_LT(p.max_distance_m, 0.1) << where;
+      }
     }
-  }
 }
 
 std::string knob_name(const ::testing::TestParamInfo<KnobSet>& info) {

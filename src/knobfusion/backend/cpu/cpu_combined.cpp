@@ -17,30 +17,20 @@ namespace kf {
 
 namespace {
 
-// The paper's post-pass: one-pixel holes from their 3x3 neighbourhood (kf_combined_fill).
+// The paper's post-pass: one-pixel holes from their 3x3 neighbourhood (kf_combined_fill_hole).
 void fill_one_pixel_holes(const Image<Float4>& resolved, Image<Float4>& out) {
-  out = resolved;
+  static_assert(sizeof(Float4) == sizeof(kf_float4));
+  const kf_float4* points = reinterpret_cast<const kf_float4*>(resolved.data());
   const int width = resolved.width(), height = resolved.height();
-  tbb::parallel_for(tbb::blocked_range<int>(1, height - 1, 8),
-                    [&](const tbb::blocked_range<int>& rows) {
-                      for (int y = rows.begin(); y < rows.end(); ++y)
-                        for (int x = 1; x < width - 1; ++x) {
-                          if (resolved.at(x, y).w > 0) continue;
-                          kf_float3 n[8];
-                          int valid[8];
-                          int k = 0;
-                          for (int dy = -1; dy <= 1; ++dy)
-                            for (int dx = -1; dx <= 1; ++dx) {
-                              if (dx == 0 && dy == 0) continue;
-                              const Float4& q = resolved.at(x + dx, y + dy);
-                              n[k] = kf_f3(q.x, q.y, q.z);
-                              valid[k++] = q.w > 0;
-                            }
-                          kf_float3 filled;
-                          if (kf_combined_fill(n, valid, &filled))
-                            out.at(x, y) = Float4{filled.x, filled.y, filled.z, 1.f};
-                        }
-                    });
+  out = resolved;
+  tbb::parallel_for(tbb::blocked_range<int>(0, height, 8), [&](const tbb::blocked_range<int>& r) {
+    for (int y = r.begin(); y < r.end(); ++y)
+      for (int x = 0; x < width; ++x) {
+        kf_float3 f;
+        if (kf_combined_fill_hole(points, width, height, x, y, &f))
+          out.at(x, y) = Float4{f.x, f.y, f.z, 1.f};
+      }
+  });
 }
 
 }  // namespace

@@ -96,28 +96,16 @@ __kernel void combined_resolve(__global const kf_ulong* keys, __global const kf_
   points[x + y * width] = out;
 }
 
-/* One-pixel holes from their 3x3 neighbourhood (shared/combined.h kf_combined_fill). */
+/* One-pixel holes from their 3x3 neighbourhood (shared/combined.h kf_combined_fill_hole). */
 __kernel void combined_fill(__global const float4* points, __global float4* filled, int width,
                             int height) {
   const int x = (int)get_global_id(0), y = (int)get_global_id(1);
   if (x >= width || y >= height) return;
-  const float4 c = points[x + y * width];
-  float4 out = c;
-  if (c.w <= 0.0f && x > 0 && y > 0 && x < width - 1 && y < height - 1) {
-    kf_float3 n[8];
-    int valid[8];
-    int k = 0;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0) continue;
-        const float4 q = points[x + dx + (y + dy) * width];
-        n[k] = kf_f3(q.x, q.y, q.z);
-        valid[k++] = q.w > 0.0f;
-      }
-    kf_float3 f;
-    if (kf_combined_fill(n, valid, &f)) out = (float4)(f.x, f.y, f.z, 1.0f);
-  }
-  filled[x + y * width] = out;
+  kf_float3 f;
+  filled[x + y * width] =
+      kf_combined_fill_hole((__global const kf_float4*)points, width, height, x, y, &f)
+          ? (float4)(f.x, f.y, f.z, 1.0f)
+          : points[x + y * width];
 }
 
 /* Camera depth of each selected point: the input of the footprint splat. */
