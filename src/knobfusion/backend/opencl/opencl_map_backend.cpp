@@ -231,7 +231,7 @@ void OpenClMapBackend::integrate(const MapFrame& frame) {
   }
 }
 
-void OpenClMapBackend::download_maps(RaycastResult& out, bool with_normals) {
+void OpenClMapBackend::download_maps(RaycastResult& out) {
   cl::Kernel n = kernel("map_support.cl", nullptr, "point_normals");
   n.setArg(0, points_);
   n.setArg(1, normals_);
@@ -244,9 +244,8 @@ void OpenClMapBackend::download_maps(RaycastResult& out, bool with_normals) {
   cl::CommandQueue& q = device_->queue();
   q.enqueueReadBuffer(points_, CL_FALSE, 0, sizeof(Float4) * out.points_W.size(),
                       out.points_W.data());
-  if (with_normals)
-    q.enqueueReadBuffer(normals_, CL_FALSE, 0, sizeof(Float4) * out.normals_W.size(),
-                        out.normals_W.data());
+  q.enqueueReadBuffer(normals_, CL_FALSE, 0, sizeof(Float4) * out.normals_W.size(),
+                      out.normals_W.data());
   q.finish();
 }
 
@@ -279,7 +278,7 @@ void OpenClMapBackend::raycast(const PinholeIntrinsics& K, const Pose& T_W_C,
       run(k, cl::NDRange(1), cl::NDRange(1), "raycast");
     out.K = K;
     out.T_W_C = T_W_C;
-    download_maps(out, true);
+    download_maps(out);
   } catch (const cl::Error& e) {
     throw_cl_error(e, "Ray Casting");
   }
@@ -340,7 +339,7 @@ void OpenClMapBackend::integrate_and_cast(const MapFrame& frame, RaycastResult& 
     }
     out.K = frame.K;
     out.T_W_C = frame.T_W_C;
-    download_maps(out, true);
+    download_maps(out);
   } catch (const cl::Error& e) {
     throw_cl_error(e, "the Combined kernel");
   }

@@ -56,7 +56,7 @@ class OpenClMapBackend final : public MapBackend {
   void upload_frame(const MapFrame& frame);
   // The arguments fusion.cl's fuse and combined.cl's combined share (0-9).
   void set_block_loop_args(cl::Kernel& k, const MapFrame& frame);
-  void download_maps(RaycastResult& out, bool with_normals);
+  void download_maps(RaycastResult& out);
   double run(cl::Kernel& k, const cl::NDRange& global, const cl::NDRange& local,
              const std::string& name);
 
