@@ -3,6 +3,8 @@
 // dropped; the map is kept and the next good client is served.
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -189,17 +191,24 @@ TEST_F(ServerRobustness, AFullQueueDropsFramesButAnswersEveryOne) {
     const Bytes m = encode_frame(frame, static_cast<std::uint64_t>(i), {});
     burst.insert(burst.end(), m.begin(), m.end());
   }
-  send_bytes(s, burst);
-  send_bytes(s, encode_bye());
+  // Send while reading: a client that sends 30 frames before reading any answer fills both
+  // sockets' buffers (the answers carry 300 KB images) and the two sides wait on each other.
+  std::thread sender([&] {
+    send_bytes(s, burst);
+    send_bytes(s, encode_bye());
+  });
   int results = 0, dropped = 0;
   while (auto reply = read_reply(s)) {
     if (reply->first.type == MessageType::kBye) break;
-    ASSERT_EQ(reply->first.type, MessageType::kResult);
+    EXPECT_EQ(reply->first.type, MessageType::kResult);
+    if (reply->first.type != MessageType::kResult) break;
     Parsed<Result> r = parse_result(reply->second, Limits{});
-    ASSERT_TRUE(r) << r.error();
+    EXPECT_TRUE(r) << r.error();
+    if (!r) break;
     ++results;
     if (r->status == FrameStatus::kDropped) ++dropped;
   }
+  sender.join();
   EXPECT_EQ(results, kFrames);
   EXPECT_GT(dropped, 0);
   EXPECT_EQ(server_->session().frames_dropped(), static_cast<std::size_t>(dropped));
