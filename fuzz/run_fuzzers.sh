@@ -27,6 +27,7 @@ flags=(-std=c++20 "${KF_FUZZ_OPT:--O1}" -g -fsanitize=fuzzer,address,undefined -
 declare -A sources=(
   [fuzz_kf_protocol]="$server/kf_protocol_parse.cpp $server/kf_protocol_encode.cpp"
   [fuzz_tablet_protocol]="$server/tablet_protocol.cpp"
+  [fuzz_png_gray16]="src/knobfusion/io/png_gray16_fast.cpp"
 )
 
 # Seeds: one valid conversation / message per target, so the fuzzer starts inside the formats.
@@ -44,12 +45,22 @@ open(f"{out}/seeds_fuzz_kf_protocol/conversation", "wb").write(
 points = struct.pack("<9f", 0, 0, 1, 0.1, 0.1, 1.5, -0.2, 0.05, 2)
 os.makedirs(f"{out}/seeds_fuzz_tablet_protocol", exist_ok=True)
 open(f"{out}/seeds_fuzz_tablet_protocol/points", "wb").write(struct.pack("<Q", len(points)) + points)
+# A small 16-bit grey PNG, Sub-filtered, as TUM's depth frames are.
+import zlib
+w, h = 6, 4
+raw = b"".join(b"\x01" + bytes((x * 7 + y) % 256 for x in range(2 * w)) for y in range(h))
+def chunk(kind, body):
+    return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body))
+png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 16, 0, 0, 0, 0))
+       + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+os.makedirs(f"{out}/seeds_fuzz_png_gray16", exist_ok=True)
+open(f"{out}/seeds_fuzz_png_gray16/sub_filtered.png", "wb").write(png)
 PY
 
 status=0
 for target in "${!sources[@]}"; do
   # shellcheck disable=SC2086
-  "$cxx" "${flags[@]}" "fuzz/$target.cpp" ${sources[$target]} "${common[@]}" -lfmt -lz \
+  "$cxx" "${flags[@]}" "fuzz/$target.cpp" ${sources[$target]} "${common[@]}" -lfmt -lz -ldeflate \
     -o "$out/$target"
   mkdir -p "$out/corpus_$target"
   echo "fuzz: running $target for ${seconds}s"

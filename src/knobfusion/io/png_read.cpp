@@ -14,6 +14,7 @@
 #include "knobfusion/core/error.hpp"
 #include "knobfusion/io/file_bytes.hpp"
 #include "knobfusion/io/image_io.hpp"
+#include "knobfusion/io/png_gray16_fast.hpp"
 
 namespace kf {
 namespace {
@@ -141,14 +142,21 @@ class PngReader {
 
 }  // namespace
 
-Depth16Image read_png_gray16(const std::string& path, const std::optional<ImageSize>& expected) {
-  const std::vector<unsigned char> bytes = read_file_bytes(path);
+Image<std::uint16_t> decode_png_gray16_with_libpng(const std::string& path,
+                                                   const std::vector<unsigned char>& bytes) {
   PngReader reader(path, bytes);
   reader.require_format(16, PNG_COLOR_TYPE_GRAY, "16-bit grey (1 channel)");
-  check_image_size(path, static_cast<int>(reader.header().width),
-                   static_cast<int>(reader.header().height), expected);
   Depth16Image image;
   reader.read_into(image, /*swap_16bit=*/true);  // x86 and ARM hosts are little-endian
+  return image;
+}
+
+Depth16Image read_png_gray16(const std::string& path, const std::optional<ImageSize>& expected) {
+  const std::vector<unsigned char> bytes = read_file_bytes(path);
+  Depth16Image image;
+  // Other layouts, and every error, go to libpng, which reports them in its words.
+  if (!decode_png_gray16_fast(bytes, image)) image = decode_png_gray16_with_libpng(path, bytes);
+  check_image_size(path, image.width(), image.height(), expected);
   return image;
 }
 

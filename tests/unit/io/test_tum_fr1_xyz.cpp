@@ -3,10 +3,14 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <string>
+#include <vector>
 
+#include "knobfusion/io/file_bytes.hpp"
 #include "knobfusion/io/frame_prefetcher.hpp"
 #include "knobfusion/io/intrinsics_presets.hpp"
 #include "knobfusion/io/open_dataset.hpp"
+#include "knobfusion/io/png_gray16_fast.hpp"
 #include "knobfusion/io/trajectory_io.hpp"
 #include "test_util.hpp"
 
@@ -93,6 +97,22 @@ TEST_F(TumFr1Xyz, ColourIsJpegAndAssociated) {
   ASSERT_TRUE(f.color.has_value());
   EXPECT_EQ(f.color->width(), 320);
   EXPECT_EQ(f.color->height(), 240);
+}
+
+// The recording's depth PNGs (all Sub-filtered, 15 IDATs each) take the libdeflate path and
+// decode to the very samples libpng gives.
+TEST_F(TumFr1Xyz, FastDepthDecodeEqualsLibpng) {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(test::tum_fr1_xyz_dir() + "/depth"))
+    files.push_back(entry.path().string());
+  std::sort(files.begin(), files.end());
+  ASSERT_EQ(files.size(), 798u);
+  for (std::size_t i = 0; i < files.size(); i += 19) {
+    const std::vector<unsigned char> bytes = read_file_bytes(files[i]);
+    Image<std::uint16_t> fast;
+    ASSERT_TRUE(decode_png_gray16_fast(bytes, fast)) << files[i];
+    EXPECT_EQ(fast.pixels(), decode_png_gray16_with_libpng(files[i], bytes).pixels()) << files[i];
+  }
 }
 
 }  // namespace
