@@ -101,36 +101,45 @@ KF_FN float kf_combined_camera_depth(float x, float y, float z, float w, kf_pose
  * voxels' splats overlap. A pixel takes the tent-weighted (1 - d / (r_j + 1)) mean depth of
  * the splats of the front-most surface covering it (those within mu of the nearest), on its
  * own ray: the model map becomes a dense, smooth depth map whose normals (central
- * differences) are usable by the tracker. `z_map` holds each pixel's selected camera depth (0:
- * none). Returns the depth, 0 when no splat covers (x, y). */
-KF_FN float kf_combined_splat_depth(KF_GLOBAL const float* z_map, int width, int height, int x,
-                                    int y, float fx, float voxel_m, float mu_m, int max_radius) {
-  const int x0 = kf_combined_imax(x - max_radius, 0),
-            x1 = kf_combined_imin(x + max_radius, width - 1);
-  const int y0 = kf_combined_imax(y - max_radius, 0),
-            y1 = kf_combined_imin(y + max_radius, height - 1);
-  const float reach = 0.75f * fx * voxel_m;
+ * differences) are usable by the tracker. */
+
+/* r_j of a selected point at camera depth z > 0 (computed once per point, not once per pixel
+ * it may cover: a division saved up to (2 max_radius + 1)^2 times). */
+KF_FN float kf_combined_splat_radius(float z, float fx, float voxel_m, int max_radius) {
+  return KF_FMIN((float)max_radius, 0.75f * fx * voxel_m / z);
+}
+
+/* The splatted depth at (x, y): `z_map` holds each pixel's selected camera depth (0: none),
+ * `r_map` its kf_combined_splat_radius where z > 0. Returns 0 when no splat covers (x, y).
+ * The window loops have the same trip counts for every pixel and no branches (a pixel outside
+ * the image is a term that adds nothing), so that an OpenCL compiler vectorises them across
+ * work-items; the terms are summed in row-major window order. */
+KF_FN float kf_combined_splat_depth(KF_GLOBAL const float* z_map, KF_GLOBAL const float* r_map,
+                                    int width, int height, int x, int y, float mu_m,
+                                    int max_radius) {
   float z_front = 1e30f;
-  for (int v = y0; v <= y1; ++v)
-    for (int u = x0; u <= x1; ++u) {
-      const float z = z_map[u + v * width];
-      if (!(z > 0.0f)) continue;
-      const float r = KF_FMIN((float)max_radius, reach / z);
-      const float d = (float)kf_combined_imax(kf_combined_iabs(u - x), kf_combined_iabs(v - y));
-      if (d <= r && z < z_front) z_front = z;
+  for (int dv = -max_radius; dv <= max_radius; ++dv)
+    for (int du = -max_radius; du <= max_radius; ++du) {
+      const int u = x + du, v = y + dv;
+      const int inside = u >= 0 && u < width && v >= 0 && v < height;
+      const int at = inside ? u + v * width : 0;
+      const float z = inside ? z_map[at] : 0.0f, r = inside ? r_map[at] : 0.0f;
+      const float d = (float)kf_combined_imax(kf_combined_iabs(du), kf_combined_iabs(dv));
+      z_front = (z > 0.0f && d <= r && z < z_front) ? z : z_front;
     }
   if (z_front >= 1e30f) return 0.0f;
   float sum_wz = 0.0f, sum_w = 0.0f;
-  for (int v = y0; v <= y1; ++v)
-    for (int u = x0; u <= x1; ++u) {
-      const float z = z_map[u + v * width];
-      if (!(z > 0.0f) || z > z_front + mu_m) continue;
-      const float r = KF_FMIN((float)max_radius, reach / z);
-      const float d = (float)kf_combined_imax(kf_combined_iabs(u - x), kf_combined_iabs(v - y));
-      if (d > r) continue;
+  for (int dv = -max_radius; dv <= max_radius; ++dv)
+    for (int du = -max_radius; du <= max_radius; ++du) {
+      const int u = x + du, v = y + dv;
+      const int inside = u >= 0 && u < width && v >= 0 && v < height;
+      const int at = inside ? u + v * width : 0;
+      const float z = inside ? z_map[at] : 0.0f, r = inside ? r_map[at] : 0.0f;
+      const float d = (float)kf_combined_imax(kf_combined_iabs(du), kf_combined_iabs(dv));
+      const int take = z > 0.0f && z <= z_front + mu_m && d <= r;
       const float w = 1.0f - d / (r + 1.0f);
-      sum_wz += w * z;
-      sum_w += w;
+      sum_wz += take ? w * z : 0.0f;
+      sum_w += take ? w : 0.0f;
     }
   return sum_wz / sum_w;
 }

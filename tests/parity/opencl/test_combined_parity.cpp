@@ -3,6 +3,9 @@
 // map; racing designs (the paper's) the same voxels and points that differ on few pixels.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
+#include "knobfusion/backend/opencl/knobs/presets.hpp"
 #include "parity_fixture.hpp"
 
 namespace kf {
@@ -18,6 +21,31 @@ void fuse_and_project(MapBackend& backend, const test::ParityScene& scene, Rayca
     const MapFrame frame{&f.depth, nullptr, scene.K, f.T_W_C};
     backend.allocate(frame);
     backend.integrate_and_cast(frame, out);
+  }
+}
+
+// The footprint splat's two forms (a work-item per pixel, per row) give the same points to the
+// bit, on every parity scene (the run above uses the form the device picks).
+TEST(CombinedSplatForms, PixelAndRowKernelsAgreeBitForBit) {
+  KF_REQUIRE_OPENCL();
+  for (const test::ParityScene* scene : test::parity_scenes()) {
+    RaycastResult cast[2];
+    const SplatForm forms[2] = {SplatForm::kPixels, SplatForm::kRows};
+    for (int i = 0; i < 2; ++i) {
+      OpenClMapKnobs knobs;
+      knobs.combined = knob_preset("cpu-fast").combined;
+      knobs.splat_form = forms[i];
+      OpenClMapBackend device(test::parity_map_config(), test::parity_device(), knobs,
+                              scene->K.width, scene->K.height);
+      fuse_and_project(device, *scene, cast[i]);
+    }
+    const Image<Float4>& a = cast[0].points_W;
+    const Image<Float4>& b = cast[1].points_W;
+    ASSERT_EQ(a.size(), b.size());
+    long hits = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) hits += a[i].w > 0.f;
+    EXPECT_GT(hits, 1000) << scene->name;
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Float4)), 0) << scene->name;
   }
 }
 

@@ -33,11 +33,14 @@ TEST(CombinedSplat, RowLoopsMatchTheSharedFunctionBitForBit) {
       const Image<float> z = sparse_depths(width, height, density, 7u + radius);
       Image<float> fast;
       cpu_splat_depths(z, 258.f, 0.01f, 0.02f, radius, fast);
+      Image<float> r(width, height, 0.f);
+      for (std::size_t i = 0; i < z.size(); ++i)
+        if (z[i] > 0.f) r[i] = kf_combined_splat_radius(z[i], 258.f, 0.01f, radius);
       long covered = 0, differing = 0;
       for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
           const float expected =
-              kf_combined_splat_depth(z.data(), width, height, x, y, 258.f, 0.01f, 0.02f, radius);
+              kf_combined_splat_depth(z.data(), r.data(), width, height, x, y, 0.02f, radius);
           const float got = fast.at(x, y);
           differing += std::memcmp(&expected, &got, sizeof(float)) != 0;
           covered += expected > 0.f;

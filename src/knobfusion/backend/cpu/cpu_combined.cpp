@@ -49,8 +49,7 @@ void cpu_splat_depths(const Image<float>& z_map, float fx, float voxel_m, float 
 void cpu_splat_depths(const Image<float>& z_map, float fx, float voxel_m, float mu_m, int radius,
                       Image<float>& out, std::vector<float>& z_pad, std::vector<float>& r_pad) {
   const int width = z_map.width(), height = z_map.height(), pw = width + 2 * radius;
-  const float reach = 0.75f * fx * voxel_m;
-  // Padded depth and radius maps (0 = no splat), the radius as the shared function computes it.
+  // Padded depth and radius maps (0 = no splat), the radius from the shared function.
   z_pad.assign(static_cast<std::size_t>(pw) * height, 0.f);
   r_pad.assign(z_pad.size(), 0.f);
   tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& r) {
@@ -60,7 +59,7 @@ void cpu_splat_depths(const Image<float>& z_map, float fx, float voxel_m, float 
         if (!(z > 0.f)) continue;
         const std::size_t i = static_cast<std::size_t>(y) * pw + x + radius;
         z_pad[i] = z;
-        r_pad[i] = KF_FMIN(static_cast<float>(radius), reach / z);
+        r_pad[i] = kf_combined_splat_radius(z, fx, voxel_m, radius);
       }
   });
   out.resize(width, height, 0.f);

@@ -69,6 +69,12 @@ OpenClMapBackend::OpenClMapBackend(const MapConfig& config, std::shared_ptr<ClDe
     normals_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_float4) * pixels);
     keys_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_ulong) * pixels);
     combined_depth_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(float) * pixels);
+    combined_radius_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(float) * pixels);
+    splat_rows_ = knobs_.splat_form == SplatForm::kRows ||
+                  (knobs_.splat_form == SplatForm::kAuto && device_->info().type == "cpu");
+    // The row form's front depth and sums, a float each per pixel.
+    for (cl::Buffer& b : splat_scratch_)
+      b = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(float) * (splat_rows_ ? pixels : 1));
     device_->queue().enqueueWriteBuffer(entries_, CL_TRUE, 0,
                                         sizeof(kf_hash_entry) * map_.entry_count(), map_.entries());
   } catch (const cl::Error& e) {
@@ -319,16 +325,28 @@ void OpenClMapBackend::integrate_and_cast(const MapFrame& frame, RaycastResult& 
       depths.setArg(1, T_C_W);
       depths.setArg(2, width_);
       depths.setArg(3, height_);
-      depths.setArg(4, combined_depth_);
+      depths.setArg(4, static_cast<float>(frame.K.fx));
+      depths.setArg(5, map_.params().voxel_size_m);
+      depths.setArg(6, splat_radius);
+      depths.setArg(7, combined_depth_);
+      depths.setArg(8, combined_radius_);
       run(depths, image, tile, "combined_depths");
-      cl::Kernel splat = kernel("combined.cl", &knobs_.combined, "combined_splat");
+      cl::Kernel splat = kernel("combined.cl", &knobs_.combined,
+                                splat_rows_ ? "combined_splat_rows" : "combined_splat");
       splat.setArg(0, combined_depth_);
-      splat.setArg(1, to_kf_intrinsics(frame.K));
-      splat.setArg(2, map_.params());
-      splat.setArg(3, splat_radius);
-      splat.setArg(4, T_W_C);
-      splat.setArg(5, points_);
-      run(splat, image, tile, "combined_splat");
+      splat.setArg(1, combined_radius_);
+      splat.setArg(2, to_kf_intrinsics(frame.K));
+      splat.setArg(3, map_.params());
+      splat.setArg(4, splat_radius);
+      splat.setArg(5, T_W_C);
+      if (splat_rows_) {
+        for (int i = 0; i < 3; ++i) splat.setArg(6 + i, splat_scratch_[i]);
+        splat.setArg(9, points_);
+        run(splat, cl::NDRange(round_up(height_, 8)), cl::NDRange(8), "combined_splat_rows");
+      } else {
+        splat.setArg(6, points_);
+        run(splat, image, tile, "combined_splat");
+      }
     } else {
       cl::Kernel fill = kernel("combined.cl", &knobs_.combined, "combined_fill");
       fill.setArg(0, normals_);

@@ -13,10 +13,16 @@
 
 namespace kf {
 
+// How the Combined kernel's footprint splat post-pass runs (same depths to the bit either way):
+// a work-item per pixel (GPUs), or per row with the window offsets outermost, which a CPU
+// device's compiler vectorises over the row. kAuto: rows on CPU devices.
+enum class SplatForm { kAuto, kPixels, kRows };
+
 struct OpenClMapKnobs {
   KnobSet fusion{KernelKind::kFusion};
   KnobSet raycast{KernelKind::kRaycast};
   KnobSet combined{KernelKind::kCombined};
+  SplatForm splat_form = SplatForm::kAuto;
 };
 
 // Device time of the last launch of each kernel (OpenCL profiling events), in ms.
@@ -64,9 +70,12 @@ class OpenClMapBackend final : public MapBackend {
   OpenClMapKnobs knobs_;
   int width_, height_;
   cl::Buffer entries_, voxels_, colors_, depth_, color_image_, visible_, range_min_, range_max_,
-      points_, normals_, keys_, combined_depth_, change_slots_, change_values_, new_blocks_;
+      points_, normals_, keys_, combined_depth_, combined_radius_, change_slots_, change_values_,
+      new_blocks_;
   std::size_t change_capacity_ = 0, new_block_capacity_ = 0;
   int num_visible_ = 0;
+  cl::Buffer splat_scratch_[3];  // combined_splat_rows' front depth and sums
+  bool splat_rows_ = false;
   RangeImage range_;
   KernelTimes kernel_ms_;
   std::map<std::string, std::vector<double>> launches_ms_;

@@ -108,27 +108,86 @@ __kernel void combined_fill(__global const float4* points, __global float4* fill
           : points[x + y * width];
 }
 
-/* Camera depth of each selected point: the input of the footprint splat. */
+/* Camera depth and splat radius of each selected point: the inputs of the footprint splat. */
 __kernel void combined_depths(__global const float4* points, kf_pose T_C_W, int width, int height,
-                              __global float* z_map) {
+                              float fx, float voxel_m, int radius, __global float* z_map,
+                              __global float* r_map) {
   const int x = (int)get_global_id(0), y = (int)get_global_id(1);
   if (x >= width || y >= height) return;
   const float4 p = points[x + y * width];
-  z_map[x + y * width] = kf_combined_camera_depth(p.x, p.y, p.z, p.w, T_C_W);
+  const float z = kf_combined_camera_depth(p.x, p.y, p.z, p.w, T_C_W);
+  z_map[x + y * width] = z;
+  r_map[x + y * width] = z > 0.0f ? kf_combined_splat_radius(z, fx, voxel_m, radius) : 0.0f;
 }
 
 /* Footprint splatting of the selected points (shared/combined.h kf_combined_splat_depth): the
  * point of every pixel on its own ray at the splatted depth. */
-__kernel void combined_splat(__global const float* z_map, kf_intrinsics K, kf_map_params params,
-                             int radius, kf_pose T_W_C, __global float4* points) {
+__kernel void combined_splat(__global const float* z_map, __global const float* r_map,
+                             kf_intrinsics K, kf_map_params params, int radius, kf_pose T_W_C,
+                             __global float4* points) {
   const int x = (int)get_global_id(0), y = (int)get_global_id(1);
   if (x >= K.width || y >= K.height) return;
-  const float z = kf_combined_splat_depth(z_map, K.width, K.height, x, y, K.fx, params.voxel_size_m,
-                                          params.mu_m, radius);
+  const float z =
+      kf_combined_splat_depth(z_map, r_map, K.width, K.height, x, y, params.mu_m, radius);
   float4 out = (float4)(0.0f, 0.0f, 0.0f, 0.0f);
   if (z > 0.0f) {
     const kf_float3 p = kf_pose_apply(T_W_C, kf_backproject(K, (float)x, (float)y, z));
     out = (float4)(p.x, p.y, p.z, 1.0f);
   }
   points[x + y * K.width] = out;
+}
+
+/* The same splat a row of pixels per work-item, for CPU devices: for each window offset (in the
+ * shared function's order) the row's pixels are updated together, an innermost loop over x the
+ * compiler vectorises (the per-pixel kernel's window loops are not, on PoCL). Each pixel sees
+ * the same terms in the same order as kf_combined_splat_depth (out-of-image terms add nothing),
+ * so the depths are the same to the bit. `front`, `sum_wz`, `sum_w`: scratch, one float per
+ * pixel. */
+__kernel void combined_splat_rows(__global const float* z_map, __global const float* r_map,
+                                  kf_intrinsics K, kf_map_params params, int radius, kf_pose T_W_C,
+                                  __global float* front, __global float* sum_wz,
+                                  __global float* sum_w, __global float4* points) {
+  const int y = (int)get_global_id(0), width = K.width;
+  if (y >= K.height) return;
+  __global float* f = front + y * width;
+  __global float* swz = sum_wz + y * width;
+  __global float* sw = sum_w + y * width;
+  for (int x = 0; x < width; ++x) {
+    f[x] = 1e30f;
+    swz[x] = 0.0f;
+    sw[x] = 0.0f;
+  }
+  const int v0 = max(y - radius, 0), v1 = min(y + radius, K.height - 1);
+  for (int v = v0; v <= v1; ++v)
+    for (int du = -radius; du <= radius; ++du) {
+      const float d = (float)max(abs(du), abs(v - y));
+      const int x0 = max(0, -du), x1 = min(width, width - du);
+      const int row = v * width + du;
+      for (int x = x0; x < x1; ++x) {
+        const float z = z_map[row + x], fr = f[x];
+        f[x] = (z > 0.0f && d <= r_map[row + x] && z < fr) ? z : fr;
+      }
+    }
+  for (int v = v0; v <= v1; ++v)
+    for (int du = -radius; du <= radius; ++du) {
+      const float d = (float)max(abs(du), abs(v - y));
+      const int x0 = max(0, -du), x1 = min(width, width - du);
+      const int row = v * width + du;
+      for (int x = x0; x < x1; ++x) {
+        const float z = z_map[row + x], r = r_map[row + x];
+        const int take = z > 0.0f && z <= f[x] + params.mu_m && d <= r;
+        const float w = 1.0f - d / (r + 1.0f);
+        swz[x] += take ? w * z : 0.0f;
+        sw[x] += take ? w : 0.0f;
+      }
+    }
+  for (int x = 0; x < width; ++x) {
+    float4 out = (float4)(0.0f, 0.0f, 0.0f, 0.0f);
+    if (f[x] < 1e30f) {
+      const float z = swz[x] / sw[x];
+      const kf_float3 p = kf_pose_apply(T_W_C, kf_backproject(K, (float)x, (float)y, z));
+      out = (float4)(p.x, p.y, p.z, 1.0f);
+    }
+    points[x + y * width] = out;
+  }
 }
