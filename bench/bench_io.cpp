@@ -9,9 +9,11 @@
 #include <memory>
 
 #include "knobfusion/core/data_dir.hpp"
+#include "knobfusion/io/file_bytes.hpp"
 #include "knobfusion/io/frame_prefetcher.hpp"
 #include "knobfusion/io/image_io.hpp"
 #include "knobfusion/io/open_dataset.hpp"
+#include "knobfusion/io/png_gray16_fast.hpp"
 
 namespace {
 
@@ -61,6 +63,30 @@ void BM_DecodeDepthPng(benchmark::State& state) {
   }
 }
 
+// The two decoders of read_png_gray16 on the same file's bytes in memory: the libdeflate fast
+// path and libpng (with zlib), which it falls back to.
+void decode_from_memory(benchmark::State& state, bool fast) {
+  const auto seq = open_fr1_xyz(state, false);
+  if (!seq) return;
+  const std::string path = seq->load(0).source;
+  const std::vector<unsigned char> bytes = kf::read_file_bytes(path);
+  kf::Depth16Image raw;
+  for (auto _ : state) {
+    if (fast) {
+      if (!kf::decode_png_gray16_fast(bytes, raw)) state.SkipWithError("fast path declined");
+    } else {
+      raw = kf::decode_png_gray16_with_libpng(path, bytes);
+    }
+    benchmark::DoNotOptimize(raw.data());
+  }
+}
+void BM_DecodeDepthPngFastPath(benchmark::State& state) {
+  decode_from_memory(state, true);
+}
+void BM_DecodeDepthPngLibpng(benchmark::State& state) {
+  decode_from_memory(state, false);
+}
+
 // 60 frames through FramePrefetcher (one loader thread ahead of a consumer doing nothing);
 // wall time, since the work happens on the loader thread.
 void BM_PrefetchDepthColor320(benchmark::State& state) {
@@ -77,6 +103,8 @@ BENCHMARK(BM_LoadDepth320)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LoadDepthColor320)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LoadDepth640)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DecodeDepthPng)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DecodeDepthPngFastPath)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DecodeDepthPngLibpng)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PrefetchDepthColor320)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
