@@ -4,15 +4,21 @@
 # ICP lookups; and the fastest race-free Combined), measured again with the current binary and
 # interleaved with runs of the native CPU backend: docs/benchmarks.md's OpenCL table and the
 # cpu-fast preset. Resumable like any study.
+# KF_REMEASURE=combined measures only the Combined designs of dse/remeasure_combined.txt (with
+# their --combined CPU baselines) into docs/dse/remeasure_combined.{csv,_compare.md}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kf=${KF_BINARY:-build/knobfusion}
-db=out/dse/remeasure.sqlite
+name=${KF_REMEASURE:-main}
+db=out/dse/remeasure_$name.sqlite
+study=pocl-remeasure-$name
+out=docs/dse/remeasure$([ "$name" = main ] || echo "_$name")
+if [ "$name" = main ]; then db=out/dse/remeasure.sqlite; fi
 mkdir -p out/dse docs/dse
-"$kf" dse run --db "$db" --study pocl-remeasure-main --method list --designs dse/remeasure_main.txt \
+"$kf" dse run --db "$db" --study "$study" --method list --designs "dse/remeasure_$name.txt" \
   --space dse/spaces/depth_fusion_cpu.json --space dse/spaces/raycasting_cpu.json \
   --space dse/spaces/combined_cpu.json --space dse/spaces/icp_cpu.json \
   --space dse/spaces/baseline_cpu.json --space dse/spaces/baseline_cpu_combined.json \
   --frames 100 --binary "$kf"
-"$kf" dse export --db "$db" --study pocl-remeasure-main --csv docs/dse/remeasure.csv
-"$kf" dse compare docs/dse/remeasure.csv > docs/dse/remeasure_compare.md
+"$kf" dse export --db "$db" --study "$study" --csv "$out.csv"
+"$kf" dse compare "$out.csv" > "${out}_compare.md"
