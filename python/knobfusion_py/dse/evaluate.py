@@ -181,15 +181,18 @@ class BinaryEvaluator:
     def _wait(self, proc, started, heartbeat) -> str:
         last_beat = started
         while True:
+            # Waits at most 1 s at a time (for the heartbeat), and never past the timeout: a
+            # timeout under 1 s must hold too.
+            remaining = self.timeout_s - (time.monotonic() - started)
+            if remaining <= 0:
+                proc.kill()
+                proc.wait()
+                return "timeout"
             try:
-                proc.wait(timeout=1.0)
+                proc.wait(timeout=min(1.0, remaining))
                 return "exited"
             except subprocess.TimeoutExpired:
                 now = time.monotonic()
-                if now - started > self.timeout_s:
-                    proc.kill()
-                    proc.wait()
-                    return "timeout"
                 if now - last_beat > self.heartbeat_s:
                     heartbeat()
                     last_beat = now

@@ -116,6 +116,11 @@ bool unfilter_row(int filter, unsigned char* row, const unsigned char* prev, std
 
 }  // namespace
 
+bool deflate_can_expand_to(std::size_t compressed, std::size_t raw) {
+  // 258 bytes per (at least 2-bit) length/distance code, plus the stream's own overhead.
+  return raw <= compressed * 1032 + 1024;
+}
+
 bool decode_png_gray16_fast(const std::vector<unsigned char>& bytes, Image<std::uint16_t>& out) {
   Scratch& s = thread_scratch();
   if (!s.inflater) return false;
@@ -123,6 +128,7 @@ bool decode_png_gray16_fast(const std::vector<unsigned char>& bytes, Image<std::
   if (!read_chunks(bytes, &width, &height, s.compressed)) return false;
   const std::size_t row_bytes = static_cast<std::size_t>(width) * kBytesPerPixel;
   const std::size_t stride = row_bytes + 1;  // each row starts with its filter type
+  if (!deflate_can_expand_to(s.compressed.size(), stride * height)) return false;
   s.filtered.resize(stride * height);
   // Exactly this many bytes or the stream is declined (no actual-size pointer given).
   if (libdeflate_zlib_decompress(s.inflater.get(), s.compressed.data(), s.compressed.size(),

@@ -3,6 +3,7 @@
 // damaged, declined so that libpng decodes or reports it.
 #include <gtest/gtest.h>
 #include <png.h>
+#include <zlib.h>
 
 #include <csetjmp>
 #include <cstdio>
@@ -163,6 +164,46 @@ TEST(PngGray16Fast, DeclinesEveryDamagedFile) {
   test::write_bytes(dir.file("bad.png"), bad);
   test::expect_input_error([&] { read_png_gray16(dir.file("bad.png")); },
                            {"bad.png", "corrupt or truncated PNG"});
+}
+
+// A header claiming far more pixels than its image data can inflate to (deflate expands at
+// most ~1032:1) is declined before the claimed size is allocated.
+TEST(PngGray16Fast, DeclinesAHeaderItsDataCannotFill) {
+  auto chunk = [](std::vector<unsigned char>& out, const char* type,
+                  const std::vector<unsigned char>& body) {
+    auto put32 = [&](std::uint32_t v) {
+      for (int i = 3; i >= 0; --i) out.push_back(static_cast<unsigned char>(v >> (8 * i)));
+    };
+    put32(static_cast<std::uint32_t>(body.size()));
+    std::vector<unsigned char> typed(type, type + 4);
+    typed.insert(typed.end(), body.begin(), body.end());
+    out.insert(out.end(), typed.begin(), typed.end());
+    put32(static_cast<std::uint32_t>(crc32(0, typed.data(), static_cast<uInt>(typed.size()))));
+  };
+  const std::uint32_t side = 30000;  // 1.8 GB of 16-bit samples
+  std::vector<unsigned char> ihdr;
+  for (std::uint32_t v : {side, side})
+    for (int i = 3; i >= 0; --i) ihdr.push_back(static_cast<unsigned char>(v >> (8 * i)));
+  for (unsigned char b : {16, 0, 0, 0, 0}) ihdr.push_back(b);
+  const std::vector<unsigned char> row(2 * side + 1, 0);
+  std::vector<unsigned char> idat(compressBound(static_cast<uLong>(row.size())));
+  uLongf idat_size = static_cast<uLongf>(idat.size());
+  ASSERT_EQ(compress(idat.data(), &idat_size, row.data(), static_cast<uLong>(row.size())), Z_OK);
+  idat.resize(idat_size);
+  std::vector<unsigned char> png = {137, 80, 78, 71, 13, 10, 26, 10};
+  chunk(png, "IHDR", ihdr);
+  chunk(png, "IDAT", idat);
+  chunk(png, "IEND", {});
+  Depth16Image out;
+  EXPECT_FALSE(decode_png_gray16_fast(png, out));
+  EXPECT_EQ(out.size(), 0u);
+  // The rule itself: this file's claim is refused, the densest real stream is not.
+  EXPECT_FALSE(deflate_can_expand_to(idat.size(), std::size_t{side} * (2 * side + 1)));
+  EXPECT_TRUE(deflate_can_expand_to(idat.size(), row.size()));
+  std::vector<unsigned char> zeros(1 << 20, 0), packed(compressBound(1 << 20));
+  uLongf packed_size = static_cast<uLongf>(packed.size());
+  ASSERT_EQ(compress2(packed.data(), &packed_size, zeros.data(), 1 << 20, 9), Z_OK);
+  EXPECT_TRUE(deflate_can_expand_to(packed_size, zeros.size())) << packed_size;
 }
 
 }  // namespace

@@ -50,6 +50,13 @@ class ServerFixture : public ::testing::Test {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     ASSERT_EQ(server_->session().producer(), "");
   }
+  // Waits until the server has dropped at least n clients: a client that closed before the
+  // server registered it as the producer would otherwise take the slot after the wait above.
+  void wait_for_dropped_clients(int n) {
+    for (int i = 0; i < 500 && server_->context().stats()["clients_dropped"].get<int>() < n; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_GE(server_->context().stats()["clients_dropped"].get<int>(), n);
+  }
 
   std::unique_ptr<Sequence> small_sequence() { return open_input(kSmallSynthetic, {}); }
 

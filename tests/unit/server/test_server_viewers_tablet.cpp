@@ -129,6 +129,7 @@ TEST_F(ServerViewers, TabletProtocolReturnsImagesAndDropsBadCounts) {
     m.resize(m.size() / 2);
     write_all(s, m, 2);
   }
+  wait_for_dropped_clients(3);  // the two bad counts and this one
   wait_for_free_producer_slot();
   r.first = 2;
   summary = replay_tablet(*sequence, r);
