@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <httplib.h>
 
+#include <chrono>
 #include <map>
 
 #include "knobfusion/core/error.hpp"
@@ -137,7 +138,16 @@ void HttpViewer::add_routes() {
 void HttpViewer::start(const std::string& host, int port) {
   port_ = port == 0 ? http_->bind_to_any_port(host) : (http_->bind_to_port(host, port) ? port : -1);
   if (port_ <= 0) throw Error(fmt::format("{}:{}: cannot bind the viewer's HTTP port", host, port));
-  thread_ = std::thread([this] { http_->listen_after_bind(); });
+  listening_done_ = false;
+  thread_ = std::thread([this] {
+    http_->listen_after_bind();
+    listening_done_ = true;
+  });
+  // httplib's stop() does nothing until the listening thread has marked the server running;
+  // a stop() in that window left accept() waiting forever (a server that never shut down,
+  // seen under load). So start() returns only once it runs (or its listening already ended).
+  while (!http_->is_running() && !listening_done_)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 void HttpViewer::stop() {

@@ -7,6 +7,7 @@
 //   GET /state.json    the latest status, without the image
 //   GET /render.png    the latest rendered view
 // With a token configured every request must carry ?token=... (the page forwards its own).
+#include <atomic>
 #include <memory>
 #include <string>
 #include <thread>
@@ -36,6 +37,7 @@ class HttpViewer {
   ServerContext& ctx_;
   std::unique_ptr<httplib::Server> http_;
   std::thread thread_;
+  std::atomic<bool> listening_done_{false};  // listen_after_bind has returned
   int port_ = 0;
 };
 

@@ -109,6 +109,16 @@ KF_FN float kf_combined_splat_radius(float z, float fx, float voxel_m, int max_r
   return KF_FMIN((float)max_radius, 0.75f * fx * voxel_m / z);
 }
 
+/* The window term at pixel (u, v): its selected depth (0: none, or outside the image) and, in
+ * *r, its radius. Read without a branch. */
+KF_FN float kf_combined_splat_term(KF_GLOBAL const float* z_map, KF_GLOBAL const float* r_map,
+                                   int width, int height, int u, int v, float* r) {
+  const int inside = u >= 0 && u < width && v >= 0 && v < height;
+  const int at = inside ? u + v * width : 0;
+  *r = inside ? r_map[at] : 0.0f;
+  return inside ? z_map[at] : 0.0f;
+}
+
 /* The splatted depth at (x, y): `z_map` holds each pixel's selected camera depth (0: none),
  * `r_map` its kf_combined_splat_radius where z > 0. Returns 0 when no splat covers (x, y).
  * The window loops have the same trip counts for every pixel and no branches (a pixel outside
@@ -120,10 +130,8 @@ KF_FN float kf_combined_splat_depth(KF_GLOBAL const float* z_map, KF_GLOBAL cons
   float z_front = 1e30f;
   for (int dv = -max_radius; dv <= max_radius; ++dv)
     for (int du = -max_radius; du <= max_radius; ++du) {
-      const int u = x + du, v = y + dv;
-      const int inside = u >= 0 && u < width && v >= 0 && v < height;
-      const int at = inside ? u + v * width : 0;
-      const float z = inside ? z_map[at] : 0.0f, r = inside ? r_map[at] : 0.0f;
+      float r;
+      const float z = kf_combined_splat_term(z_map, r_map, width, height, x + du, y + dv, &r);
       const float d = (float)kf_combined_imax(kf_combined_iabs(du), kf_combined_iabs(dv));
       z_front = (z > 0.0f && d <= r && z < z_front) ? z : z_front;
     }
@@ -131,10 +139,8 @@ KF_FN float kf_combined_splat_depth(KF_GLOBAL const float* z_map, KF_GLOBAL cons
   float sum_wz = 0.0f, sum_w = 0.0f;
   for (int dv = -max_radius; dv <= max_radius; ++dv)
     for (int du = -max_radius; du <= max_radius; ++du) {
-      const int u = x + du, v = y + dv;
-      const int inside = u >= 0 && u < width && v >= 0 && v < height;
-      const int at = inside ? u + v * width : 0;
-      const float z = inside ? z_map[at] : 0.0f, r = inside ? r_map[at] : 0.0f;
+      float r;
+      const float z = kf_combined_splat_term(z_map, r_map, width, height, x + du, y + dv, &r);
       const float d = (float)kf_combined_imax(kf_combined_iabs(du), kf_combined_iabs(dv));
       const int take = z > 0.0f && z <= z_front + mu_m && d <= r;
       const float w = 1.0f - d / (r + 1.0f);
