@@ -17,6 +17,10 @@ void for_each_block_on_segment(const Eigen::Vector3f& a, const Eigen::Vector3f& 
   const Eigen::Vector3i last(static_cast<int>(std::floor(b.x())),
                              static_cast<int>(std::floor(b.y())),
                              static_cast<int>(std::floor(b.z())));
+  if (cell == last) {  // the common case in allocation (a 2 mu band in 8 cm blocks): no setup
+    visit(cell);
+    return;
+  }
   const Eigen::Vector3f d = b - a;
   Eigen::Vector3i step;
   Eigen::Vector3f t_max, t_delta;
