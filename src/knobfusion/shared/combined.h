@@ -122,8 +122,9 @@ KF_FN float kf_combined_splat_term(KF_GLOBAL const float* z_map, KF_GLOBAL const
 /* The splatted depth at (x, y): `z_map` holds each pixel's selected camera depth (0: none),
  * `r_map` its kf_combined_splat_radius where z > 0. Returns 0 when no splat covers (x, y).
  * The window loops have the same trip counts for every pixel and no branches (a pixel outside
- * the image is a term that adds nothing), so that an OpenCL compiler vectorises them across
- * work-items; the terms are summed in row-major window order. */
+ * the image is a term that adds nothing: work-items in lock-step on a GPU); the terms are summed
+ * in row-major window order. PoCL still runs these loops per work-item, unvectorised: on CPU
+ * devices the OpenCL backend runs the row kernel combined_splat_rows instead (same bits). */
 KF_FN float kf_combined_splat_depth(KF_GLOBAL const float* z_map, KF_GLOBAL const float* r_map,
                                     int width, int height, int x, int y, float mu_m,
                                     int max_radius) {
