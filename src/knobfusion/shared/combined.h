@@ -151,4 +151,46 @@ KF_FN float kf_combined_splat_depth(KF_GLOBAL const float* z_map, KF_GLOBAL cons
   return sum_wz / sum_w;
 }
 
+/* kf_combined_splat_depth for every pixel of row y at once, the form a CPU vectorises: for each
+ * window offset (in that function's order) the row's pixels are updated together, an innermost
+ * loop over x without branches. Each pixel sees the same terms in the same order as
+ * kf_combined_splat_depth (out-of-image terms add nothing), so the depths are the same to the
+ * bit. `front` and `sum_w` are `width` floats of scratch; on return `sum_wz` holds the row's
+ * depths (0: no splat covers the pixel). */
+KF_FN void kf_combined_splat_row(KF_GLOBAL const float* z_map, KF_GLOBAL const float* r_map,
+                                 int width, int height, int y, float mu_m, int max_radius,
+                                 KF_GLOBAL float* front, KF_GLOBAL float* sum_wz,
+                                 KF_GLOBAL float* sum_w) {
+  const int v0 = kf_combined_imax(y - max_radius, 0);
+  const int v1 = kf_combined_imin(y + max_radius, height - 1);
+  for (int x = 0; x < width; ++x) {
+    front[x] = 1e30f;
+    sum_wz[x] = 0.0f;
+    sum_w[x] = 0.0f;
+  }
+  /* pass 0: the front-most covering depth; pass 1: the tent-weighted sums of its surface */
+  for (int pass = 0; pass < 2; ++pass)
+    for (int v = v0; v <= v1; ++v)
+      for (int du = -max_radius; du <= max_radius; ++du) {
+        const float d = (float)kf_combined_imax(kf_combined_iabs(du), kf_combined_iabs(v - y));
+        const int x0 = kf_combined_imax(0, -du), x1 = kf_combined_imin(width, width - du);
+        const int row = v * width + du;
+        if (pass == 0) {
+          for (int x = x0; x < x1; ++x) {
+            const float z = z_map[row + x], fr = front[x];
+            front[x] = ((z > 0.0f) & (d <= r_map[row + x]) & (z < fr)) ? z : fr;
+          }
+        } else {
+          for (int x = x0; x < x1; ++x) {
+            const float z = z_map[row + x], r = r_map[row + x];
+            const int take = (z > 0.0f) & (z <= front[x] + mu_m) & (d <= r);
+            const float w = 1.0f - d / (r + 1.0f);
+            sum_wz[x] += take ? w * z : 0.0f;
+            sum_w[x] += take ? w : 0.0f;
+          }
+        }
+      }
+  for (int x = 0; x < width; ++x) sum_wz[x] = front[x] < 1e30f ? sum_wz[x] / sum_w[x] : 0.0f;
+}
+
 #endif /* KF_SHARED_COMBINED_H */

@@ -35,68 +35,31 @@ void fill_one_pixel_holes(const Image<Float4>& resolved, Image<Float4>& out) {
 
 }  // namespace
 
-// kf_combined_splat_depth for every pixel, a row of pixels at a time: for each window offset
-// (in the function's order) the row's pixels are updated together, which the compiler
-// vectorises; the maps are padded with `radius` empty pixels so no pixel needs a clamped
-// window. Each pixel sees the same terms in the same order as the shared function (skipped
-// terms add nothing), so the depths are the same to the bit (tests/unit/cpu_backend).
+// kf_combined_splat_depth for every pixel: shared/combined.h's row form (the same bits, which
+// the compiler vectorises), rows in parallel.
 void cpu_splat_depths(const Image<float>& z_map, float fx, float voxel_m, float mu_m, int radius,
                       Image<float>& out) {
-  std::vector<float> z_pad, r_pad;
-  cpu_splat_depths(z_map, fx, voxel_m, mu_m, radius, out, z_pad, r_pad);
+  Image<float> r_map;
+  cpu_splat_depths(z_map, fx, voxel_m, mu_m, radius, out, r_map);
 }
 
 void cpu_splat_depths(const Image<float>& z_map, float fx, float voxel_m, float mu_m, int radius,
-                      Image<float>& out, std::vector<float>& z_pad, std::vector<float>& r_pad) {
-  const int width = z_map.width(), height = z_map.height(), pw = width + 2 * radius;
-  // Padded depth and radius maps (0 = no splat), the radius from the shared function.
-  z_pad.assign(static_cast<std::size_t>(pw) * height, 0.f);
-  r_pad.assign(z_pad.size(), 0.f);
+                      Image<float>& out, Image<float>& r_map) {
+  const int width = z_map.width(), height = z_map.height();
+  r_map.resize(width, height, 0.f);
   tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& r) {
     for (int y = r.begin(); y < r.end(); ++y)
       for (int x = 0; x < width; ++x) {
         const float z = z_map.at(x, y);
-        if (!(z > 0.f)) continue;
-        const std::size_t i = static_cast<std::size_t>(y) * pw + x + radius;
-        z_pad[i] = z;
-        r_pad[i] = kf_combined_splat_radius(z, fx, voxel_m, radius);
+        r_map.at(x, y) = z > 0.f ? kf_combined_splat_radius(z, fx, voxel_m, radius) : 0.f;
       }
   });
   out.resize(width, height, 0.f);
   tbb::parallel_for(tbb::blocked_range<int>(0, height, 4), [&](const tbb::blocked_range<int>& r) {
-    std::vector<float> front(width), sum_wz(width), sum_w(width);
-    for (int y = r.begin(); y < r.end(); ++y) {
-      const int v0 = std::max(y - radius, 0), v1 = std::min(y + radius, height - 1);
-      std::fill(front.begin(), front.end(), 1e30f);
-      for (int v = v0; v <= v1; ++v)
-        for (int du = -radius; du <= radius; ++du) {
-          const float d = static_cast<float>(std::max(std::abs(du), std::abs(v - y)));
-          const float* zs = z_pad.data() + static_cast<std::size_t>(v) * pw + radius + du;
-          const float* rs = r_pad.data() + static_cast<std::size_t>(v) * pw + radius + du;
-          float* f = front.data();
-          for (int x = 0; x < width; ++x) {
-            const float z = zs[x], rr = rs[x], fr = f[x];
-            const bool covers = (z > 0.f) & (d <= rr) & (z < fr);  // no branches: vectorised
-            f[x] = covers ? z : fr;
-          }
-        }
-      std::fill(sum_wz.begin(), sum_wz.end(), 0.f);
-      std::fill(sum_w.begin(), sum_w.end(), 0.f);
-      for (int v = v0; v <= v1; ++v)
-        for (int du = -radius; du <= radius; ++du) {
-          const float d = static_cast<float>(std::max(std::abs(du), std::abs(v - y)));
-          const float* zs = z_pad.data() + static_cast<std::size_t>(v) * pw + radius + du;
-          const float* rs = r_pad.data() + static_cast<std::size_t>(v) * pw + radius + du;
-          for (int x = 0; x < width; ++x) {
-            const float z = zs[x], rr = rs[x], fr = front[x];
-            const bool take = (z > 0.f) & (z <= fr + mu_m) & (d <= rr);
-            const float w = 1.0f - d / (rr + 1.0f);
-            sum_wz[x] += take ? w * z : 0.f;
-            sum_w[x] += take ? w : 0.f;
-          }
-        }
-      for (int x = 0; x < width; ++x) out.at(x, y) = front[x] < 1e30f ? sum_wz[x] / sum_w[x] : 0.f;
-    }
+    std::vector<float> front(width), sum_w(width);
+    for (int y = r.begin(); y < r.end(); ++y)
+      kf_combined_splat_row(z_map.data(), r_map.data(), width, height, y, mu_m, radius,
+                            front.data(), &out.at(0, y), sum_w.data());
   });
 }
 
@@ -118,8 +81,7 @@ void splat_points(const Image<Float4>& resolved, const MapFrame& frame, const kf
         z_map.at(x, y) = kf_combined_camera_depth(p.x, p.y, p.z, p.w, T_C_W);
       }
   });
-  cpu_splat_depths(z_map, K.fx, params.voxel_size_m, params.mu_m, radius, splatted, scratch.z_pad,
-                   scratch.r_pad);
+  cpu_splat_depths(z_map, K.fx, params.voxel_size_m, params.mu_m, radius, splatted, scratch.r_map);
   out.resize(width, height, Float4{});
   tbb::parallel_for(tbb::blocked_range<int>(0, height, 8), [&](const tbb::blocked_range<int>& r) {
     for (int y = r.begin(); y < r.end(); ++y)

@@ -16,9 +16,8 @@ namespace kf {
 struct CpuCombinedScratch {
   std::vector<std::uint64_t> keys;  // per pixel: the selected voxel's key (shared/combined.h)
   tbb::enumerable_thread_specific<std::vector<std::uint64_t>> thread_keys;
-  Image<Float4> resolved;  // the selected points, before the post-pass
-  Image<float> z_map, splatted;
-  std::vector<float> z_pad, r_pad;  // the splat's padded depth and radius maps
+  Image<Float4> resolved;               // the selected points, before the post-pass
+  Image<float> z_map, r_map, splatted;  // the splat's depth and radius maps, its result
 };
 
 class CpuMapBackend final : public MapBackend {
@@ -55,7 +54,7 @@ void cpu_fuse_and_project(TsdfMap& map, const std::vector<int>& slots, const Map
 void cpu_splat_depths(const Image<float>& z_map, float fx, float voxel_m, float mu_m, int radius,
                       Image<float>& out);
 void cpu_splat_depths(const Image<float>& z_map, float fx, float voxel_m, float mu_m, int radius,
-                      Image<float>& out, std::vector<float>& z_pad, std::vector<float>& r_pad);
+                      Image<float>& out, Image<float>& r_map);
 void cpu_cast_rays(const TsdfMap& map, const CpuBlockIndex& index, const RangeImage& range,
                    const PinholeIntrinsics& K, const Pose& T_W_C, const RaycastSettings& settings,
                    RaycastResult& out);

@@ -137,55 +137,23 @@ __kernel void combined_splat(__global const float* z_map, __global const float* 
   points[x + y * K.width] = out;
 }
 
-/* The same splat a row of pixels per work-item, for CPU devices: for each window offset (in the
- * shared function's order) the row's pixels are updated together, an innermost loop over x the
- * compiler vectorises (the per-pixel kernel's window loops are not, on PoCL). Each pixel sees
- * the same terms in the same order as kf_combined_splat_depth (out-of-image terms add nothing),
- * so the depths are the same to the bit. `front`, `sum_wz`, `sum_w`: scratch, one float per
- * pixel. */
+/* The same splat a row of pixels per work-item, for CPU devices (shared/combined.h
+ * kf_combined_splat_row, whose loop over the row the compiler vectorises; the per-pixel
+ * kernel's window loops are not, on PoCL): the same bits. `front`, `sum_wz`, `sum_w`: scratch,
+ * one float per pixel. */
 __kernel void combined_splat_rows(__global const float* z_map, __global const float* r_map,
                                   kf_intrinsics K, kf_map_params params, int radius, kf_pose T_W_C,
                                   __global float* front, __global float* sum_wz,
                                   __global float* sum_w, __global float4* points) {
   const int y = (int)get_global_id(0), width = K.width;
   if (y >= K.height) return;
-  __global float* f = front + y * width;
-  __global float* swz = sum_wz + y * width;
-  __global float* sw = sum_w + y * width;
-  for (int x = 0; x < width; ++x) {
-    f[x] = 1e30f;
-    swz[x] = 0.0f;
-    sw[x] = 0.0f;
-  }
-  const int v0 = max(y - radius, 0), v1 = min(y + radius, K.height - 1);
-  for (int v = v0; v <= v1; ++v)
-    for (int du = -radius; du <= radius; ++du) {
-      const float d = (float)max(abs(du), abs(v - y));
-      const int x0 = max(0, -du), x1 = min(width, width - du);
-      const int row = v * width + du;
-      for (int x = x0; x < x1; ++x) {
-        const float z = z_map[row + x], fr = f[x];
-        f[x] = (z > 0.0f && d <= r_map[row + x] && z < fr) ? z : fr;
-      }
-    }
-  for (int v = v0; v <= v1; ++v)
-    for (int du = -radius; du <= radius; ++du) {
-      const float d = (float)max(abs(du), abs(v - y));
-      const int x0 = max(0, -du), x1 = min(width, width - du);
-      const int row = v * width + du;
-      for (int x = x0; x < x1; ++x) {
-        const float z = z_map[row + x], r = r_map[row + x];
-        const int take = z > 0.0f && z <= f[x] + params.mu_m && d <= r;
-        const float w = 1.0f - d / (r + 1.0f);
-        swz[x] += take ? w * z : 0.0f;
-        sw[x] += take ? w : 0.0f;
-      }
-    }
+  __global float* z_row = sum_wz + y * width;
+  kf_combined_splat_row(z_map, r_map, width, K.height, y, params.mu_m, radius, front + y * width,
+                        z_row, sum_w + y * width);
   for (int x = 0; x < width; ++x) {
     float4 out = (float4)(0.0f, 0.0f, 0.0f, 0.0f);
-    if (f[x] < 1e30f) {
-      const float z = swz[x] / sw[x];
-      const kf_float3 p = kf_pose_apply(T_W_C, kf_backproject(K, (float)x, (float)y, z));
+    if (z_row[x] > 0.0f) {
+      const kf_float3 p = kf_pose_apply(T_W_C, kf_backproject(K, (float)x, (float)y, z_row[x]));
       out = (float4)(p.x, p.y, p.z, 1.0f);
     }
     points[x + y * width] = out;
