@@ -34,7 +34,7 @@ namespace {
 using avx512::Mask;
 using avx512::Vec3;
 
-constexpr int kLaneGroups = 2;
+constexpr int kLaneGroups = 3;
 constexpr int kInterpolationBatch = 8;
 
 template <class Fn>
@@ -164,11 +164,16 @@ struct LaneGroup {
     m.next += take;
   }
 
-  // One iteration of kf_cast_ray's loop in every active lane.
-  __attribute__((always_inline)) void step(MarchShared& m) {
-    const __m512 half = _mm512_set1_ps(0.5f), zero = _mm512_setzero_ps();
-    // The nearest voxel (VoxelReader::nearest).
-    __m512i v[3], b[3];
+  // One iteration of kf_cast_ray's loop in every active lane is look_up(), read_nearest() and
+  // step(), called in that order. march_rays calls each phase for every group before the next
+  // phase, so that the groups' gathers (hash entries, then voxels) are in flight together
+  // instead of one group's latency after the other's.
+
+  // The nearest voxel of p (VoxelReader::nearest): its block, looked up where a lane moved.
+  __m512i v[3];
+  __attribute__((always_inline)) void look_up(MarchShared& m) {
+    const __m512 half = _mm512_set1_ps(0.5f);
+    __m512i b[3];
     Mask moved = 0;
     for (int a = 0; a < 3; ++a) {
       v[a] = _mm512_cvttps_epi32(avx512::floor_ps(_mm512_add_ps(p.v[a], half)));
@@ -180,9 +185,21 @@ struct LaneGroup {
                                   avx512::find_blocks(moved, b, m.entries, m.index_params));
       for (int a = 0; a < 3; ++a) cached[a] = _mm512_mask_mov_epi32(cached[a], moved, b[a]);
     }
-    const Mask found = _mm512_mask_cmpge_epi32_mask(active, ptr, _mm512_setzero_si512());
-    __m512 sdf =
+  }
+
+  // Its sdf.
+  Mask found = 0;
+  __m512 nearest_sdf = _mm512_setzero_ps();
+  __attribute__((always_inline)) void read_nearest(MarchShared& m) {
+    found = _mm512_mask_cmpge_epi32_mask(active, ptr, _mm512_setzero_si512());
+    nearest_sdf =
         avx512::gather_sdf(found, avx512::voxel_index(ptr, avx512::local_index(v)), m.voxels);
+  }
+
+  // The rest of the iteration.
+  __attribute__((always_inline)) void step(MarchShared& m) {
+    const __m512 half = _mm512_set1_ps(0.5f), zero = _mm512_setzero_ps();
+    __m512 sdf = nearest_sdf;
     // Lanes that finish this iteration (all active ones but those left waiting below).
     Mask stepping = active;
     if (m.knobs.interpolate) {
@@ -235,8 +252,10 @@ void march_rays(const RayQueue& queue, VoxelReader& reader, const kf_hash_entry*
                 kf_ray_knobs knobs, Float4* out) {
   Hits hits(queue.size());
   MarchShared shared{queue, reader, entries, index_params, voxels, params, knobs, out, hits};
-  // Two groups in turn: a ray's march is a chain of dependent loads, and while one group
-  // waits for its gathers the other's can be in flight.
+  // Three groups, each phase of an iteration for all of them before the next phase: a ray's
+  // march is a chain of dependent loads, and while one group waits for its gathers the
+  // others' are in flight (two groups stepped one after the other, as before, were 10-15 %
+  // slower; four no faster than three).
   LaneGroup groups[kLaneGroups];
   while (true) {
     bool any = false;
@@ -245,6 +264,10 @@ void march_rays(const RayQueue& queue, VoxelReader& reader, const kf_hash_entry*
       any |= g.active != 0;
     }
     if (!any) break;
+    for (LaneGroup& g : groups)
+      if (g.active != 0) g.look_up(shared);
+    for (LaneGroup& g : groups)
+      if (g.active != 0) g.read_nearest(shared);
     for (LaneGroup& g : groups)
       if (g.active != 0) g.step(shared);
   }
