@@ -19,21 +19,40 @@ MapConfig small_config() {
   return c;
 }
 
-// Every allocated block and a band of unallocated neighbours read the same from both tables.
+// Every allocated block and a band of unallocated neighbours read the same from both tables
+// (and from the index's grid, where it has one).
 void expect_same_lookups(const TsdfMap& map, const CpuBlockIndex& index) {
   ASSERT_EQ(index.blocks(), map.allocated_blocks());
+  const BlockGrid& grid = index.grid();
   int allocated = 0;
   for (int slot : map.allocated_slots()) {
     const kf_hash_entry& e = map.entries()[slot];
     for (int dx = -1; dx <= 1; ++dx) {
       const Eigen::Vector3i b(e.x + dx, e.y, e.z - dx);
-      ASSERT_EQ(kf_find_block(index.entries(), index.params(), b.x(), b.y(), b.z()),
-                map.find_block(b))
+      const int expected = map.find_block(b);
+      ASSERT_EQ(kf_find_block(index.entries(), index.params(), b.x(), b.y(), b.z()), expected)
           << b.transpose();
+      if (grid.cells != nullptr) {
+        ASSERT_EQ(grid.find(b.x(), b.y(), b.z()), expected) << b.transpose();
+      }
     }
     ++allocated;
   }
   EXPECT_EQ(allocated, map.allocated_blocks());
+}
+
+// Blocks on the grid's faces and just outside them: allocated ones found, the rest -1.
+void expect_grid_edges(const TsdfMap& map, const CpuBlockIndex& index) {
+  const BlockGrid& g = index.grid();
+  ASSERT_NE(g.cells, nullptr);
+  for (int a = 0; a < 3; ++a)
+    for (int at : {g.origin[a] - 1, g.origin[a], g.origin[a] + g.size[a] - 1,
+                   g.origin[a] + g.size[a], -32768, 32767})
+      for (int other = -3; other <= 3; ++other) {
+        Eigen::Vector3i b(other, -other, 2 * other);
+        b[a] = at;
+        ASSERT_EQ(g.find(b.x(), b.y(), b.z()), map.find_block(b)) << b.transpose();
+      }
 }
 
 std::vector<Eigen::Vector3i> random_blocks(int n, unsigned seed) {
@@ -62,6 +81,42 @@ TEST(CpuBlockIndex, FollowsIncrementalAllocationAndGrowth) {
     index.sync(map);
     expect_same_lookups(map, index);
   }
+}
+
+TEST(CpuBlockIndex, GridGrowsWithTheMapAndAnswersAtItsEdges) {
+  TsdfMap map(small_config());
+  CpuBlockIndex index;
+  insert_all(map, {Eigen::Vector3i(0, 0, 0)});
+  index.sync(map);
+  expect_same_lookups(map, index);
+  expect_grid_edges(map, index);
+  // Each new block further out than the margin: the grid must move its box to hold it.
+  for (int step = 1; step <= 6; ++step) {
+    const int far = step * (CpuBlockIndex::kGridMargin + 3);
+    insert_all(map, {Eigen::Vector3i(far, -far, far / 2), Eigen::Vector3i(-far, far / 3, -far)});
+    index.sync(map);
+    expect_same_lookups(map, index);
+    expect_grid_edges(map, index);
+    EXPECT_EQ(index.grid().find(far, -far, far / 2), map.find_block({far, -far, far / 2}));
+    EXPECT_GE(index.grid().find(far, -far, far / 2), 0);
+  }
+}
+
+TEST(CpuBlockIndex, NoGridWhenTheBlocksSpanTooLargeABox) {
+  TsdfMap map(small_config());
+  CpuBlockIndex index;
+  insert_all(map, {Eigen::Vector3i(-20000, 0, 0), Eigen::Vector3i(20000, 0, 0),
+                   Eigen::Vector3i(0, 20000, 0)});
+  index.sync(map);
+  EXPECT_EQ(index.grid().cells, nullptr);
+  expect_same_lookups(map, index);  // the hash table still answers
+  // Back to a small map after a reset: the grid returns.
+  map.reset();
+  insert_all(map, random_blocks(100, 5));
+  index.sync(map);
+  ASSERT_NE(index.grid().cells, nullptr);
+  expect_same_lookups(map, index);
+  expect_grid_edges(map, index);
 }
 
 TEST(CpuBlockIndex, ChainsOfCollidingBlocks) {

@@ -82,32 +82,69 @@ TEST(RaycastParity, Fr1DefaultKnobsOverSeveralViews) {
   expect_same_as_reference(backend, f.K, T, RaycastSettings{}, 20000);
 }
 
+// The analytic scene, seen from three poses, with its view's visible list.
+struct SyntheticMap {
+  CpuMapBackend backend;
+  PinholeIntrinsics K = test::test_intrinsics();
+  Pose view = Pose::Identity();
+
+  static MapConfig small_config() {
+    MapConfig c;
+    c.num_buckets = 0x10000;
+    c.excess_size = 0x4000;
+    c.num_blocks = 0x4000;
+    return c;
+  }
+  SyntheticMap() : backend(small_config()) {
+    test::SphereAndWall scene;
+    scene.centre_W = Eigen::Vector3d(-0.05, -0.04, 0.0);
+    scene.wall_z_W = 0.6;
+    for (int i = 0; i < 3; ++i) {
+      Pose T = Pose::Identity();
+      T.translation() = Eigen::Vector3d(-0.03 * i, 0.02 * i, -1.0);
+      const DepthImage depth = scene.render(K, T);
+      const MapFrame frame{&depth, nullptr, K, T};
+      backend.allocate(frame);
+      test::reference_integrate(backend.map(), backend.allocator().visible_slots(), frame);
+    }
+    view.translation() = Eigen::Vector3d(-0.02, 0.01, -1.0);
+    view.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    backend.allocator().find_visible(backend.map(), K, view);
+  }
+};
+
 // The analytic scene puts blocks at negative coordinates on every axis (shift and mask must
 // agree with floor division there), and the wall far behind the sphere gives long marches.
 TEST(RaycastParity, SyntheticSceneAroundTheOrigin) {
-  test::SphereAndWall scene;
-  scene.centre_W = Eigen::Vector3d(-0.05, -0.04, 0.0);
-  scene.wall_z_W = 0.6;
-  const PinholeIntrinsics K = test::test_intrinsics();
-  MapConfig config;
-  config.num_buckets = 0x10000;
-  config.excess_size = 0x4000;
-  config.num_blocks = 0x4000;
-  CpuMapBackend backend(config);
-  for (int i = 0; i < 3; ++i) {
-    Pose T = Pose::Identity();
-    T.translation() = Eigen::Vector3d(-0.03 * i, 0.02 * i, -1.0);
-    const DepthImage depth = scene.render(K, T);
-    const MapFrame frame{&depth, nullptr, K, T};
-    backend.allocate(frame);
-    test::reference_integrate(backend.map(), backend.allocator().visible_slots(), frame);
-  }
-  Pose view = Pose::Identity();
-  view.translation() = Eigen::Vector3d(-0.02, 0.01, -1.0);
-  view.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  backend.allocator().find_visible(backend.map(), K, view);
+  SyntheticMap m;
   for (const RaycastSettings& s : all_knobs())
-    expect_same_as_reference(backend, K, view, s, K.width * K.height / 2);
+    expect_same_as_reference(m.backend, m.K, m.view, s, m.K.width * m.K.height / 2);
+}
+
+// With one block far away, the blocks span a box too large for CpuBlockIndex's grid: the march
+// then looks blocks up in the hash table, and must return the same bits.
+TEST(RaycastParity, SyntheticSceneWithoutTheBlockGrid) {
+  SyntheticMap m;
+  int slot;
+  ASSERT_EQ(m.backend.map().find_or_insert(Eigen::Vector3i(20000, 0, -20000), &slot),
+            InsertResult::kAllocated);
+  CpuBlockIndex index;
+  index.rebuild(m.backend.map());
+  ASSERT_EQ(index.grid().cells, nullptr);
+  RangeImage range;
+  build_range_image(m.backend.map(), m.backend.allocator().visible_slots(), m.K, m.view, 0.05f,
+                    range);
+  for (const RaycastSettings& s : all_knobs()) {
+    RaycastResult result;
+    cpu_cast_rays(m.backend.map(), index, range, m.K, m.view, s, result);
+    const Image<Float4> expected =
+        test::reference_cast_rays(m.backend.map(), range, m.K, m.view, s);
+    int hits = 0;
+    for (const Float4& p : expected.pixels()) hits += p.w > 0;
+    EXPECT_GE(hits, m.K.width * m.K.height / 2);
+    EXPECT_EQ(differing_pixels(result.points_W, expected), 0)
+        << "interpolate " << s.interpolate << " refine " << s.refine << " minmax " << s.minmax;
+  }
 }
 
 }  // namespace

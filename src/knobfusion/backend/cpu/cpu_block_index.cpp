@@ -29,7 +29,45 @@ void CpuBlockIndex::rebuild(const TsdfMap& map) {
   entries_.assign(static_cast<std::size_t>(buckets) + params_.excess_size, empty_entry());
   blocks_ = 0;
   next_excess_ = 0;
+  grid_ = BlockGrid{};  // rebuilt below, after the table
   for (int slot : map.allocated_slots()) insert(map.entries()[slot]);
+  rebuild_grid(map);
+}
+
+void CpuBlockIndex::rebuild_grid(const TsdfMap& map) {
+  grid_stale_ = false;
+  int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  bool any = false;
+  for (int slot : map.allocated_slots()) {
+    const kf_hash_entry& e = map.entries()[slot];
+    const int c[3] = {e.x, e.y, e.z};
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = any ? std::min(lo[a], c[a]) : c[a];
+      hi[a] = any ? std::max(hi[a], c[a]) : c[a];
+    }
+    any = true;
+  }
+  long cells = 1;
+  for (int a = 0; a < 3; ++a) {
+    grid_.origin[a] = lo[a] - kGridMargin;
+    grid_.size[a] = hi[a] - lo[a] + 1 + 2 * kGridMargin;
+    cells *= grid_.size[a];
+  }
+  if (cells > kMaxGridCells) {
+    grid_cells_.clear();
+    grid_.cells = nullptr;
+    return;
+  }
+  grid_.stride_y = grid_.size[0];
+  grid_.stride_z = grid_.size[0] * grid_.size[1];
+  grid_cells_.assign(static_cast<std::size_t>(cells), -1);
+  grid_.cells = grid_cells_.data();
+  for (int slot : map.allocated_slots()) {
+    const kf_hash_entry& e = map.entries()[slot];
+    grid_cells_[static_cast<std::size_t>(e.x - grid_.origin[0]) +
+                static_cast<std::size_t>(e.y - grid_.origin[1]) * grid_.stride_y +
+                static_cast<std::size_t>(e.z - grid_.origin[2]) * grid_.stride_z] = e.ptr;
+  }
 }
 
 void CpuBlockIndex::insert(const kf_hash_entry& e) {
@@ -53,6 +91,19 @@ void CpuBlockIndex::insert(const kf_hash_entry& e) {
   out.offset = 0;
   out.ptr = e.ptr;
   ++blocks_;
+  if (grid_.cells == nullptr) {
+    grid_stale_ = true;  // the box may fit a grid now (or still not: rebuild_grid decides)
+    return;
+  }
+  const unsigned rx = static_cast<unsigned>(e.x - grid_.origin[0]);
+  const unsigned ry = static_cast<unsigned>(e.y - grid_.origin[1]);
+  const unsigned rz = static_cast<unsigned>(e.z - grid_.origin[2]);
+  if (rx < static_cast<unsigned>(grid_.size[0]) && ry < static_cast<unsigned>(grid_.size[1]) &&
+      rz < static_cast<unsigned>(grid_.size[2]))
+    grid_cells_[rx + static_cast<std::size_t>(ry) * grid_.stride_y +
+                static_cast<std::size_t>(rz) * grid_.stride_z] = e.ptr;
+  else
+    grid_stale_ = true;
 }
 
 void CpuBlockIndex::sync(TsdfMap& map) {
@@ -67,7 +118,11 @@ void CpuBlockIndex::sync(TsdfMap& map) {
     if (e.ptr >= 0) insert(e);
   }
   // Someone else took the change log: the only safe answer is to start over.
-  if (blocks_ != blocks) rebuild(map);
+  if (blocks_ != blocks) {
+    rebuild(map);
+    return;
+  }
+  if (grid_stale_) rebuild_grid(map);
 }
 
 }  // namespace kf

@@ -54,16 +54,15 @@ struct Spill {
 // VoxelReader::interpolated at p for the lanes of `lanes` (b / ptr: a block and its pool index
 // per lane, see avx512::interpolated_lanes).
 __m512 interpolated(Mask lanes, const Vec3& p, const __m512i b[3], __m512i ptr,
-                    const kf_hash_entry* entries, kf_map_params index_params,
-                    const kf_voxel* voxels, __m512 sdf) {
-  return _mm512_mask_mov_ps(
-      sdf, lanes, avx512::interpolated_lanes(lanes, p, b, ptr, entries, index_params, voxels));
+                    const BlockLookup& lookup, const kf_voxel* voxels, __m512 sdf) {
+  return _mm512_mask_mov_ps(sdf, lanes,
+                            avx512::interpolated_lanes(lanes, p, b, ptr, lookup, voxels));
 }
 
 // ray_finish for the lanes of `lanes`: writes out[pixel] = (p_W, 1).
-void finish(Mask lanes, Vec3 p, const Vec3& d, __m512 sdf, __m512i pixel,
-            const kf_hash_entry* entries, kf_map_params index_params, const kf_voxel* voxels,
-            kf_map_params params, kf_ray_knobs knobs, VoxelReader& reader, Float4* out) {
+void finish(Mask lanes, Vec3 p, const Vec3& d, __m512 sdf, __m512i pixel, const BlockLookup& lookup,
+            const kf_voxel* voxels, kf_map_params params, kf_ray_knobs knobs, VoxelReader& reader,
+            Float4* out) {
   const __m512 mu = _mm512_set1_ps(mu_in_voxels(params));
   p = avx512::advance(p, d, _mm512_mul_ps(sdf, mu));
   if (knobs.refine) {
@@ -74,9 +73,9 @@ void finish(Mask lanes, Vec3 p, const Vec3& d, __m512 sdf, __m512i pixel,
       v[a] = _mm512_cvttps_epi32(avx512::floor_ps(at));
       b[a] = _mm512_srai_epi32(v[a], 3);
     }
-    const __m512i ptr = avx512::find_blocks(lanes, b, entries, index_params);
+    const __m512i ptr = avx512::find_blocks(lanes, b, lookup);
     if (knobs.interpolate) {
-      sdf = interpolated(lanes, p, b, ptr, entries, index_params, voxels, sdf);
+      sdf = interpolated(lanes, p, b, ptr, lookup, voxels, sdf);
     } else {
       const Mask found = lanes & _mm512_cmpge_epi32_mask(ptr, _mm512_setzero_si512());
       sdf = avx512::gather_sdf(found, avx512::voxel_index(ptr, avx512::local_index(v)), voxels);
@@ -119,8 +118,7 @@ struct Hits {
 struct MarchShared {
   const RayQueue& queue;
   VoxelReader& reader;
-  const kf_hash_entry* entries;
-  kf_map_params index_params;
+  const BlockLookup& lookup;
   const kf_voxel* voxels;
   kf_map_params params;
   kf_ray_knobs knobs;
@@ -181,8 +179,7 @@ struct LaneGroup {
       moved |= _mm512_mask_cmpneq_epi32_mask(active, b[a], cached[a]);
     }
     if (moved != 0) {
-      ptr = _mm512_mask_mov_epi32(ptr, moved,
-                                  avx512::find_blocks(moved, b, m.entries, m.index_params));
+      ptr = _mm512_mask_mov_epi32(ptr, moved, avx512::find_blocks(moved, b, m.lookup));
       for (int a = 0; a < 3; ++a) cached[a] = _mm512_mask_mov_epi32(cached[a], moved, b[a]);
     }
   }
@@ -209,8 +206,7 @@ struct LaneGroup {
         // Trilinear reads pay off in batches: lanes that need one wait (same position, so the
         // same read next time) until enough do, or until no other lane can move on.
         if (__builtin_popcount(near_surface) >= kInterpolationBatch || near_surface == active)
-          sdf =
-              interpolated(near_surface, p, cached, ptr, m.entries, m.index_params, m.voxels, sdf);
+          sdf = interpolated(near_surface, p, cached, ptr, m.lookup, m.voxels, sdf);
         else
           stepping = static_cast<Mask>(stepping & ~near_surface);
       }
@@ -247,11 +243,10 @@ struct LaneGroup {
 
 }  // namespace
 
-void march_rays(const RayQueue& queue, VoxelReader& reader, const kf_hash_entry* entries,
-                kf_map_params index_params, const kf_voxel* voxels, kf_map_params params,
-                kf_ray_knobs knobs, Float4* out) {
+void march_rays(const RayQueue& queue, VoxelReader& reader, const BlockLookup& lookup,
+                const kf_voxel* voxels, kf_map_params params, kf_ray_knobs knobs, Float4* out) {
   Hits hits(queue.size());
-  MarchShared shared{queue, reader, entries, index_params, voxels, params, knobs, out, hits};
+  MarchShared shared{queue, reader, lookup, voxels, params, knobs, out, hits};
   // Three groups, each phase of an iteration for all of them before the next phase: a ray's
   // march is a chain of dependent loads, and while one group waits for its gathers the
   // others' are in flight (two groups stepped one after the other, as before, were 10-15 %
@@ -279,8 +274,7 @@ void march_rays(const RayQueue& queue, VoxelReader& reader, const kf_hash_entry*
       d.v[a] = _mm512_loadu_ps(hits.f[3 + a].data() + k);
     }
     finish(lanes, p, d, _mm512_loadu_ps(hits.f[6].data() + k),
-           _mm512_loadu_si512(hits.pixel.data() + k), entries, index_params, voxels, params, knobs,
-           reader, out);
+           _mm512_loadu_si512(hits.pixel.data() + k), lookup, voxels, params, knobs, reader, out);
   }
 }
 
@@ -290,8 +284,8 @@ bool batched_march_available() {
   return false;
 }
 
-void march_rays(const RayQueue& queue, VoxelReader& reader, const kf_hash_entry*, kf_map_params,
-                const kf_voxel*, kf_map_params params, kf_ray_knobs knobs, Float4* out) {
+void march_rays(const RayQueue& queue, VoxelReader& reader, const BlockLookup&, const kf_voxel*,
+                kf_map_params params, kf_ray_knobs knobs, Float4* out) {
   march_rays_scalar(queue, reader, params, knobs, out);
 }
 

@@ -39,11 +39,10 @@ void queue_rays_scalar(RayQueue& queue, kf_map_params params, kf_pose T_W_C, kf_
                        int x0, int x1, int y0, int y1, float z_start, float z_end, Float4* out);
 
 // Marches every ray of `queue` and writes out[pixel] (Float4{p_W, 1} on a hit, zero else).
-// `reader` serves the scalar parts and must read the same map as `entries` / `voxels`; the
+// `reader` serves the scalar parts and must read the same map as `lookup` / `voxels`; the
 // pool must hold fewer than kMaxBatchedBlocks blocks (32-bit gather offsets).
-void march_rays(const RayQueue& queue, VoxelReader& reader, const kf_hash_entry* entries,
-                kf_map_params index_params, const kf_voxel* voxels, kf_map_params params,
-                kf_ray_knobs knobs, Float4* out);
+void march_rays(const RayQueue& queue, VoxelReader& reader, const BlockLookup& lookup,
+                const kf_voxel* voxels, kf_map_params params, kf_ray_knobs knobs, Float4* out);
 
 inline constexpr int kMaxBatchedBlocks = 1 << 22;
 

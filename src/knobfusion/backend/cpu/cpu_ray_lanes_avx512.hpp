@@ -56,8 +56,8 @@ inline __m512 block_exit_distance(const Vec3& q, const Vec3& d) {
 // kf_find_block for the lanes of `lanes` (elsewhere -1). The bucket's entry is read for all
 // lanes at once; lanes whose bucket holds another block with a chain behind it, or whose
 // coordinates do not fit the entries' shorts, take the scalar kf_find_block.
-inline __m512i find_blocks(Mask lanes, const __m512i b[3], const kf_hash_entry* entries,
-                           kf_map_params params) {
+inline __m512i find_blocks_hashed(Mask lanes, const __m512i b[3], const kf_hash_entry* entries,
+                                  kf_map_params params) {
   static_assert(sizeof(kf_hash_entry) == 16, "four 32-bit words per entry");
   const __m512i lo16 = _mm512_set1_epi32(0xffff), none = _mm512_set1_epi32(-1);
   const __m512i zero = _mm512_setzero_si512();
@@ -110,6 +110,23 @@ inline __m512i find_blocks(Mask lanes, const __m512i b[3], const kf_hash_entry* 
     out = _mm512_load_si512(found);
   }
   return out;
+}
+
+// kf_find_block for the lanes of `lanes` (elsewhere -1), from the grid when there is one:
+// lanes outside its box are not allocated, those inside read their cell.
+inline __m512i find_blocks(Mask lanes, const __m512i b[3], const BlockLookup& lookup) {
+  const BlockGrid& g = lookup.grid;
+  if (g.cells == nullptr) return find_blocks_hashed(lanes, b, lookup.entries, lookup.params);
+  __m512i rel[3];
+  Mask inside = lanes;
+  for (int a = 0; a < 3; ++a) {
+    rel[a] = _mm512_sub_epi32(b[a], _mm512_set1_epi32(g.origin[a]));
+    inside = _mm512_mask_cmplt_epu32_mask(inside, rel[a], _mm512_set1_epi32(g.size[a]));
+  }
+  const __m512i cell = _mm512_add_epi32(
+      rel[0], _mm512_add_epi32(_mm512_mullo_epi32(rel[1], _mm512_set1_epi32(g.stride_y)),
+                               _mm512_mullo_epi32(rel[2], _mm512_set1_epi32(g.stride_z))));
+  return _mm512_mask_i32gather_epi32(_mm512_set1_epi32(-1), inside, cell, g.cells, 4);
 }
 
 // kf_voxel's sdf (its low 16 bits) of the voxels at `index` (in voxels) for the lanes of
@@ -171,8 +188,8 @@ inline __m512 interpolated_in_block(Mask lanes, const Vec3& p, __m512i ptr, cons
 // of floor(p), else looked up); the neighbouring blocks a lane's voxels reach into are looked
 // up for the lanes that need them.
 inline __m512 interpolated_lanes(Mask lanes, const Vec3& p, const __m512i cached[3],
-                                 __m512i cached_ptr, const kf_hash_entry* entries,
-                                 kf_map_params params, const kf_voxel* voxels) {
+                                 __m512i cached_ptr, const BlockLookup& lookup,
+                                 const kf_voxel* voxels) {
   const __m512i seven = _mm512_set1_epi32(KF_BLOCK_SIZE - 1), one = _mm512_set1_epi32(1);
   __m512 a[3];
   __m512i v[3], base[3];
@@ -187,9 +204,8 @@ inline __m512 interpolated_lanes(Mask lanes, const Vec3& p, const __m512i cached
   }
   // ptr[o]: the pool index of block base + o (o's bits: +1 in x, y, z).
   __m512i ptr[8];
-  ptr[0] = other != 0
-               ? _mm512_mask_mov_epi32(cached_ptr, other, find_blocks(other, base, entries, params))
-               : cached_ptr;
+  ptr[0] = other != 0 ? _mm512_mask_mov_epi32(cached_ptr, other, find_blocks(other, base, lookup))
+                      : cached_ptr;
   for (int o = 1; o < 8; ++o) {
     Mask need = lanes;
     __m512i b[3];
@@ -198,7 +214,7 @@ inline __m512 interpolated_lanes(Mask lanes, const Vec3& p, const __m512i cached
       if (step) need &= straddle[i];
       b[i] = step ? _mm512_add_epi32(base[i], one) : base[i];
     }
-    ptr[o] = need != 0 ? find_blocks(need, b, entries, params) : _mm512_set1_epi32(-1);
+    ptr[o] = need != 0 ? find_blocks(need, b, lookup) : _mm512_set1_epi32(-1);
   }
   __m512 s[8];
   for (int c = 0; c < 8; ++c) {  // corner c: +1 in x, y, z by its bits, as kf_read_sdf_interpolated

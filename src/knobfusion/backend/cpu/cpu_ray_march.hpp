@@ -9,9 +9,18 @@
 //   - a trilinear read whose 8 voxels lie in one block (7 in 8 per axis) costs one lookup and
 //     8 loads at fixed offsets;
 //   - integer block / local coordinates by shift and mask (floor division for negatives too).
+#include "knobfusion/backend/cpu/cpu_block_index.hpp"
 #include "knobfusion/shared/raycast.h"
 
 namespace kf::cpu {
+
+// Where the vector march looks blocks up: a CpuBlockIndex's hash table (entries, params) and,
+// when it has one, its dense grid (the same answers, cheaper).
+struct BlockLookup {
+  const kf_hash_entry* entries;
+  kf_map_params params;
+  BlockGrid grid;
+};
 
 class VoxelReader {
  public:

@@ -20,6 +20,7 @@ void cpu_cast_rays(const TsdfMap& map, const CpuBlockIndex& index, const RangeIm
   const kf_intrinsics Kk = to_kf_intrinsics(K);
   const kf_ray_knobs knobs{settings.interpolate ? 1 : 0, settings.refine ? 1 : 0, 1};
   const bool batched = map.config().num_blocks <= cpu::kMaxBatchedBlocks;
+  const cpu::BlockLookup lookup{index.entries(), index.params(), index.grid()};
   out.K = K;
   out.T_W_C = T_W_C;
   // Every pixel is written below: no need to clear a buffer of the right size.
@@ -48,8 +49,7 @@ void cpu_cast_rays(const TsdfMap& map, const CpuBlockIndex& index, const RangeIm
             cpu::queue_rays(queue, params, T, Kk, x0, x1, y0, y1, z_start, z_end, points);
           }
           if (batched)
-            cpu::march_rays(queue, reader, index.entries(), index.params(), map.voxels(), params,
-                            knobs, points);
+            cpu::march_rays(queue, reader, lookup, map.voxels(), params, knobs, points);
           else
             cpu::march_rays_scalar(queue, reader, params, knobs, points);
         }
