@@ -34,7 +34,7 @@ namespace {
 using avx512::Mask;
 using avx512::Vec3;
 
-constexpr int kLaneGroups = 3;
+constexpr int kLaneGroups = 4;
 constexpr int kInterpolationBatch = 8;
 
 template <class Fn>
@@ -247,10 +247,11 @@ void march_rays(const RayQueue& queue, VoxelReader& reader, const BlockLookup& l
                 const kf_voxel* voxels, kf_map_params params, kf_ray_knobs knobs, Float4* out) {
   Hits hits(queue.size());
   MarchShared shared{queue, reader, lookup, voxels, params, knobs, out, hits};
-  // Three groups, each phase of an iteration for all of them before the next phase: a ray's
+  // Four groups, each phase of an iteration for all of them before the next phase: a ray's
   // march is a chain of dependent loads, and while one group waits for its gathers the
   // others' are in flight (two groups stepped one after the other, as before, were 10-15 %
-  // slower; four no faster than three).
+  // slower; with the block grid, two phased groups 10 % and three 4 % slower than four, six
+  // no faster).
   LaneGroup groups[kLaneGroups];
   while (true) {
     bool any = false;

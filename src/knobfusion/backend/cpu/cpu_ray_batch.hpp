@@ -3,12 +3,12 @@
 // per ray, each lane doing exactly the float operations of cpu_ray_march.hpp's scalar march
 // (same operations, same order: IEEE add, mul, div, floor and compare are the same in a lane
 // as in a scalar register), so the results are the same bits. A single ray's march is one long
-// dependency chain (read -> step -> next position -> read); 16 independent chains (three groups
-// of them, phase by phase) keep the core busy instead. Lanes that finish are refilled from the
-// queue. Block lookups and trilinear reads are done in lanes too (cpu_ray_lanes_avx512.hpp); lanes
-// that need a trilinear read wait for 8 of them, hits are finished (refine) 16 at a time at
-// the end. A waiting lane's position does not change, so its results do not either. Without
-// AVX-512 every ray takes the scalar march.
+// dependency chain (read -> step -> next position -> read); 64 independent chains (four groups
+// of 16, stepped phase by phase) keep the core busy instead. Lanes that finish are refilled
+// from the queue. Block lookups and trilinear reads are done in lanes too
+// (cpu_ray_lanes_avx512.hpp); lanes that need a trilinear read wait for 8 of them, hits are
+// finished (refine) 16 at a time at the end. A waiting lane's position does not change, so its
+// results do not either. Without AVX-512 every ray takes the scalar march.
 #include <vector>
 
 #include "knobfusion/backend/cpu/cpu_ray_march.hpp"

@@ -217,6 +217,8 @@ inline __m512 interpolated_lanes(Mask lanes, const Vec3& p, const __m512i cached
     ptr[o] = need != 0 ? find_blocks(need, b, lookup) : _mm512_set1_epi32(-1);
   }
   __m512 s[8];
+  // Unrolled, so that the eight gathers are in flight together (GCC kept a loop: 3 % slower).
+#pragma GCC unroll 8
   for (int c = 0; c < 8; ++c) {  // corner c: +1 in x, y, z by its bits, as kf_read_sdf_interpolated
     __m512i w[3];
     Mask crosses[3];
