@@ -2,9 +2,14 @@
 // kf_cast_ray on the map's own table: every pixel's bits must agree, for every knob.
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <vector>
+
 #include "analytic_depth.hpp"
 #include "fr1_fixture.hpp"
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
+#include "knobfusion/backend/cpu/cpu_ray_batch.hpp"
+#include "knobfusion/backend/shared_conversions.hpp"
 #include "reference_loops.hpp"
 
 namespace kf {
@@ -144,6 +149,43 @@ TEST(RaycastParity, SyntheticSceneWithoutTheBlockGrid) {
     EXPECT_GE(hits, m.K.width * m.K.height / 2);
     EXPECT_EQ(differing_pixels(result.points_W, expected), 0)
         << "interpolate " << s.interpolate << " refine " << s.refine << " minmax " << s.minmax;
+  }
+}
+
+// The vector ray set-up queues the same rays, in the same order, as the scalar one, for
+// rectangles of every shape (the lanes' pixel coordinates are computed in float).
+TEST(RaySetup, VectorQueueEqualsScalarQueueForEveryRectangle) {
+  MapConfig config;
+  TsdfMap map(config);
+  const kf_map_params params = map.params();
+  const PinholeIntrinsics K = test::test_intrinsics();
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.1, -0.2, 0.3);
+  const kf_pose Tk = to_kf_pose(T);
+  const kf_intrinsics Kk = to_kf_intrinsics(K);
+  const int rects[][4] = {{0, 1, 0, 1},   {5, 8, 2, 9},   {8, 16, 8, 16},  {3, 20, 7, 12},
+                          {0, 160, 0, 1}, {0, 1, 0, 120}, {0, 160, 0, 120}};
+  for (const auto& r : rects) {
+    cpu::RayQueue vector_queue, scalar_queue;
+    vector_queue.reset(K.width * K.height);
+    scalar_queue.reset(K.width * K.height);
+    std::vector<Float4> out_v(K.width * K.height, Float4{1, 1, 1, 1}), out_s = out_v;
+    cpu::queue_rays(vector_queue, params, Tk, Kk, r[0], r[1], r[2], r[3], 0.2f, 3.0f, out_v.data());
+    cpu::queue_rays_scalar(scalar_queue, params, Tk, Kk, r[0], r[1], r[2], r[3], 0.2f, 3.0f,
+                           out_s.data());
+    ASSERT_EQ(vector_queue.count, (r[1] - r[0]) * (r[3] - r[2]));
+    ASSERT_EQ(vector_queue.count, scalar_queue.count);
+    for (int i = 0; i < scalar_queue.count; ++i) {
+      ASSERT_EQ(vector_queue.pixel[i], scalar_queue.pixel[i]) << i;
+      using Field = std::vector<float> cpu::RayQueue::*;
+      for (Field field :
+           {&cpu::RayQueue::sx, &cpu::RayQueue::sy, &cpu::RayQueue::sz, &cpu::RayQueue::dx,
+            &cpu::RayQueue::dy, &cpu::RayQueue::dz, &cpu::RayQueue::length}) {
+        const float a = (vector_queue.*field)[i], b = (scalar_queue.*field)[i];
+        ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << i;
+      }
+    }
   }
 }
 

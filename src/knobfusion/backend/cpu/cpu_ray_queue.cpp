@@ -71,14 +71,24 @@ void queue_rays(RayQueue& queue, kf_map_params params, kf_pose T_W_C, kf_intrins
     }
     return out_W;
   };
+  // Pixel k + l of the rectangle, row by row, in lane l: row (k + l) / w, computed in float,
+  // which keeps the lanes out of memory. (k + l + 0.5) / w is at least 0.5 / w from an
+  // integer; the float product's error is below (n / w) 2^-23, so exact while n < 2^22.
+  if (n >= (1 << 22)) {
+    queue_rays_scalar(queue, params, T_W_C, K, x0, x1, y0, y1, z_start, z_end, out);
+    return;
+  }
+  const __m512i lane = _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
+  const __m512 inv_w = _mm512_set1_ps(1.0f / static_cast<float>(w));
+  const __m512i wi = _mm512_set1_epi32(w);
   for (int k = 0; k < n; k += 16) {
     const Mask lanes = n - k >= 16 ? Mask(0xffff) : Mask((1u << (n - k)) - 1);
-    alignas(64) int xs[16] = {}, ys[16] = {};
-    for (int l = 0; l < 16 && k + l < n; ++l) {
-      xs[l] = x0 + (k + l) % w;
-      ys[l] = y0 + (k + l) / w;
-    }
-    const __m512i xi = _mm512_load_si512(xs), yi = _mm512_load_si512(ys);
+    const __m512i index = _mm512_add_epi32(_mm512_set1_epi32(k), lane);
+    const __m512i row = _mm512_cvttps_epi32(
+        _mm512_mul_ps(_mm512_add_ps(_mm512_cvtepi32_ps(index), _mm512_set1_ps(0.5f)), inv_w));
+    const __m512i xi = _mm512_add_epi32(_mm512_set1_epi32(x0),
+                                        _mm512_sub_epi32(index, _mm512_mullo_epi32(row, wi)));
+    const __m512i yi = _mm512_add_epi32(_mm512_set1_epi32(y0), row);
     // kf_backproject(K, u, v, z): ((u - cx) / fx * z, (v - cy) / fy * z, z).
     const __m512 rx = _mm512_div_ps(_mm512_sub_ps(_mm512_cvtepi32_ps(xi), cx), fx);
     const __m512 ry = _mm512_div_ps(_mm512_sub_ps(_mm512_cvtepi32_ps(yi), cy), fy);
