@@ -8,6 +8,14 @@
 
 #include "knobfusion/shared/raycast.h"
 
+#if defined(__AVX512F__)
+#define KF_PYRAMID_AVX512 1
+// GCC 12's _mm512_undefined_* initialise a variable from itself, which -Wuninitialized
+// reports wherever those intrinsics are inlined (a known false positive).
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#include "knobfusion/backend/point_normals_avx512.hpp"
+#endif
+
 namespace kf {
 
 namespace {
@@ -22,6 +30,30 @@ template <class T>
 void ensure_size(Image<T>& image, int width, int height) {
   if (image.width() != width || image.height() != height) image.resize(width, height, T{});
 }
+
+#if KF_PYRAMID_AVX512
+// depth_normals' pixels x .. x + 15 of an interior row (up / mid / down: the depth rows y - 1,
+// y, y + 1; ray_y: its three rows' ray_y), one pixel per lane with the scalar loop's operations.
+void depth_normals16(const float* up, const float* mid, const float* down, const float* ray_x,
+                     const float ray_y[3], int x, Float4* out) {
+  const __m512 zero = _mm512_setzero_ps();
+  const __m512 dl = _mm512_loadu_ps(mid + x - 1), dm = _mm512_loadu_ps(mid + x);
+  const __m512 dr = _mm512_loadu_ps(mid + x + 1), du = _mm512_loadu_ps(up + x);
+  const __m512 dd = _mm512_loadu_ps(down + x);
+  __mmask16 hole = 0;  // `<= 0` as the scalar test: a NaN depth is not a hole there either
+  for (__m512 v : {dm, dl, dr, du, dd}) hole |= _mm512_cmp_ps_mask(v, zero, _CMP_LE_OQ);
+  const __m512 rx_l = _mm512_loadu_ps(ray_x + x - 1), rx_m = _mm512_loadu_ps(ray_x + x);
+  const __m512 rx_r = _mm512_loadu_ps(ray_x + x + 1);
+  const __m512 ry_u = _mm512_set1_ps(ray_y[0]), ry_m = _mm512_set1_ps(ray_y[1]);
+  const __m512 ry_d = _mm512_set1_ps(ray_y[2]);
+  // point(x, y, d) = (ray_x[x] d, ray_y[y] d, d).
+  const avx512::Points16 l{_mm512_mul_ps(rx_l, dl), _mm512_mul_ps(ry_m, dl), dl, zero};
+  const avx512::Points16 r{_mm512_mul_ps(rx_r, dr), _mm512_mul_ps(ry_m, dr), dr, zero};
+  const avx512::Points16 u{_mm512_mul_ps(rx_m, du), _mm512_mul_ps(ry_u, du), du, zero};
+  const avx512::Points16 d{_mm512_mul_ps(rx_m, dd), _mm512_mul_ps(ry_d, dd), dd, zero};
+  avx512::store16(out + x, avx512::point_map_normals(static_cast<__mmask16>(~hole), l, r, u, d));
+}
+#endif
 
 }  // namespace
 
@@ -76,7 +108,13 @@ void depth_normals(const DepthImage& depth_m, const PinholeIntrinsics& K, Image<
       const float* down = &depth_m.at(0, y + 1);
       row[0] = Float4{};
       row[w - 1] = Float4{};
-      for (int x = 1; x < w - 1; ++x) {
+      int x0 = 1;
+#if KF_PYRAMID_AVX512
+      const float ray_y3[3] = {ray_y[y - 1], ray_y[y], ray_y[y + 1]};
+      for (; x0 + 16 <= w - 1; x0 += 16)
+        depth_normals16(up, mid, down, ray_x.data(), ray_y3, x0, row);
+#endif
+      for (int x = x0; x < w - 1; ++x) {
         row[x] = Float4{};
         if (mid[x] <= 0 || mid[x - 1] <= 0 || mid[x + 1] <= 0 || up[x] <= 0 || down[x] <= 0)
           continue;
