@@ -53,6 +53,46 @@ void depth_normals16(const float* up, const float* mid, const float* down, const
   const avx512::Points16 d{_mm512_mul_ps(rx_m, dd), _mm512_mul_ps(ry_d, dd), dd, zero};
   avx512::store16(out + x, avx512::point_map_normals(static_cast<__mmask16>(~hole), l, r, u, d));
 }
+
+// The even and the odd ones of 32 consecutive Float4s.
+void load_pairs(const Float4* p, avx512::Points16& even, avx512::Points16& odd) {
+  const avx512::Points16 a = avx512::load16(p), b = avx512::load16(p + 16);
+  const __m512i e = _mm512_set_epi32(30, 28, 26, 24, 22, 20, 18, 16, 14, 12, 10, 8, 6, 4, 2, 0);
+  const __m512i o = _mm512_add_epi32(e, _mm512_set1_epi32(1));
+  even = {_mm512_permutex2var_ps(a.x, e, b.x), _mm512_permutex2var_ps(a.y, e, b.y),
+          _mm512_permutex2var_ps(a.z, e, b.z), _mm512_permutex2var_ps(a.w, e, b.w)};
+  odd = {_mm512_permutex2var_ps(a.x, o, b.x), _mm512_permutex2var_ps(a.y, o, b.y),
+         _mm512_permutex2var_ps(a.z, o, b.z), _mm512_permutex2var_ps(a.w, o, b.w)};
+}
+
+// downsample_with_holes' pixels x .. x + 15 of an output row, one per lane with the scalar
+// loop's operations.
+void downsample_with_holes16(const Float4* top, const Float4* bottom, bool renormalize, int x,
+                             Float4* out) {
+  avx512::Points16 s[4];
+  load_pairs(top + 2 * x, s[0], s[1]);
+  load_pairs(bottom + 2 * x, s[2], s[3]);
+  const __m512 zero = _mm512_setzero_ps(), four = _mm512_set1_ps(4.0f);
+  __mmask16 hole = 0;
+  for (const avx512::Points16& c : s) hole |= _mm512_cmp_ps_mask(c.w, zero, _CMP_LE_OQ);
+  auto mean = [&](__m512 avx512::Points16::*c) {
+    return _mm512_div_ps(
+        _mm512_add_ps(_mm512_add_ps(_mm512_add_ps(s[0].*c, s[1].*c), s[2].*c), s[3].*c), four);
+  };
+  avx512::Points16 m{mean(&avx512::Points16::x), mean(&avx512::Points16::y),
+                     mean(&avx512::Points16::z), _mm512_set1_ps(1.0f)};
+  if (renormalize) {
+    const __m512 len = _mm512_sqrt_ps(_mm512_add_ps(
+        _mm512_add_ps(_mm512_mul_ps(m.x, m.x), _mm512_mul_ps(m.y, m.y)), _mm512_mul_ps(m.z, m.z)));
+    hole |= _mm512_cmp_ps_mask(len, zero, _CMP_LE_OQ);
+    m.x = _mm512_div_ps(m.x, len);
+    m.y = _mm512_div_ps(m.y, len);
+    m.z = _mm512_div_ps(m.z, len);
+  }
+  const __mmask16 keep = static_cast<__mmask16>(~hole);
+  avx512::store16(out + x, {_mm512_maskz_mov_ps(keep, m.x), _mm512_maskz_mov_ps(keep, m.y),
+                            _mm512_maskz_mov_ps(keep, m.z), _mm512_maskz_mov_ps(keep, m.w)});
+}
 #endif
 
 }  // namespace
@@ -153,7 +193,12 @@ void downsample_with_holes(const Image<Float4>& map, bool renormalize, Image<Flo
           const Float4* top = &map.at(0, 2 * y);
           const Float4* bottom = &map.at(0, 2 * y + 1);
           Float4* row = &out.at(0, y);
-          for (int x = 0; x < out.width(); ++x) {
+          int x0 = 0;
+#if KF_PYRAMID_AVX512
+          for (; x0 + 16 <= out.width(); x0 += 16)
+            downsample_with_holes16(top, bottom, renormalize, x0, row);
+#endif
+          for (int x = x0; x < out.width(); ++x) {
             row[x] = Float4{};
             const Float4 s[4] = {top[2 * x], top[2 * x + 1], bottom[2 * x], bottom[2 * x + 1]};
             if (s[0].w <= 0 || s[1].w <= 0 || s[2].w <= 0 || s[3].w <= 0) continue;
