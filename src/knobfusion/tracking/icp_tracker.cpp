@@ -66,8 +66,9 @@ void IcpTracker::build_model_pyramid(const RaycastResult& model) {
   for (int l = 1; l < config_.num_levels; ++l) {
     const Image<Float4>& points = l == 1 ? model.points_W : model_points_[l - 1];
     const Image<Float4>& normals = l == 1 ? model.normals_W : model_normals_[l - 1];
-    model_points_[l] = downsample_with_holes(points, false);
-    model_normals_[l] = downsample_with_holes(normals, true);
+    // Into the previous frame's buffers (fresh megabytes every frame cost page faults).
+    downsample_with_holes(points, false, model_points_[l]);
+    downsample_with_holes(normals, true, model_normals_[l]);
   }
 }
 
