@@ -34,11 +34,6 @@ TsdfMap::TsdfMap(const MapConfig& config) : config_(config) {
     colors_.reset(new kf_voxel_rgb[static_cast<std::size_t>(config_.num_blocks) * KF_BLOCK_VOXELS]);
 }
 
-bool TsdfMap::block_in_range(const Eigen::Vector3i& b) {
-  const int lo = std::numeric_limits<short>::min(), hi = std::numeric_limits<short>::max();
-  return b.x() >= lo && b.x() <= hi && b.y() >= lo && b.y() <= hi && b.z() >= lo && b.z() <= hi;
-}
-
 int TsdfMap::find_slot(const Eigen::Vector3i& b) const {
   if (!block_in_range(b)) return -1;
   int slot = static_cast<int>(kf_hash_block(b.x(), b.y(), b.z(), params_.bucket_mask));

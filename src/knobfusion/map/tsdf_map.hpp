@@ -5,6 +5,7 @@
 // thread-safe while nothing inserts.
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -63,8 +64,12 @@ class TsdfMap {
   };
   Changes take_changes();
 
-  // Whether b's coordinates fit the shorts of a hash entry.
-  static bool block_in_range(const Eigen::Vector3i& b);
+  // Whether b's coordinates fit the shorts of a hash entry (inline: allocation asks it for
+  // every block of every pixel's band).
+  static bool block_in_range(const Eigen::Vector3i& b) {
+    const int lo = std::numeric_limits<short>::min(), hi = std::numeric_limits<short>::max();
+    return b.x() >= lo && b.x() <= hi && b.y() >= lo && b.y() <= hi && b.z() >= lo && b.z() <= hi;
+  }
 
  private:
   int allocate_block();
