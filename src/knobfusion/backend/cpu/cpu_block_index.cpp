@@ -91,10 +91,9 @@ void CpuBlockIndex::insert(const kf_hash_entry& e) {
   out.offset = 0;
   out.ptr = e.ptr;
   ++blocks_;
-  if (grid_.cells == nullptr) {
-    grid_stale_ = true;  // the box may fit a grid now (or still not: rebuild_grid decides)
-    return;
-  }
+  // No grid: its box was too large, and blocks are only added (anything else rebuilds), so it
+  // stays too large. (During rebuild() the grid is built after the table.)
+  if (grid_.cells == nullptr) return;
   const unsigned rx = static_cast<unsigned>(e.x - grid_.origin[0]);
   const unsigned ry = static_cast<unsigned>(e.y - grid_.origin[1]);
   const unsigned rz = static_cast<unsigned>(e.z - grid_.origin[2]);

@@ -164,7 +164,7 @@ struct LaneGroup {
 
   // One iteration of kf_cast_ray's loop in every active lane is look_up(), read_nearest() and
   // step(), called in that order. march_rays calls each phase for every group before the next
-  // phase, so that the groups' gathers (hash entries, then voxels) are in flight together
+  // phase, so that the groups' gathers (block look-ups, then voxels) are in flight together
   // instead of one group's latency after the other's.
 
   // The nearest voxel of p (VoxelReader::nearest): its block, looked up where a lane moved.
