@@ -99,9 +99,15 @@ struct Hits {
   std::vector<int> pixel;
   int count = 0;
 
-  explicit Hits(std::size_t rays) {
-    for (auto& v : f) v.assign(rays + 16, 0.f);
-    pixel.assign(rays + 16, 0);
+  // Empties the list, with room for `rays` hits and a lane set of slack (the arrays keep
+  // their size between marches: allocating and clearing them for every row of tiles cost
+  // 2 % of the ray cast).
+  void reset(std::size_t rays) {
+    if (pixel.size() < rays + 16) {
+      for (auto& v : f) v.resize(rays + 16);
+      pixel.resize(rays + 16);
+    }
+    count = 0;
   }
   void add(Mask lanes, const Vec3& p, const Vec3& d, __m512 sdf, __m512i where) {
     for (int a = 0; a < 3; ++a) {
@@ -245,7 +251,8 @@ struct LaneGroup {
 
 void march_rays(const RayQueue& queue, VoxelReader& reader, const BlockLookup& lookup,
                 const kf_voxel* voxels, kf_map_params params, kf_ray_knobs knobs, Float4* out) {
-  Hits hits(queue.size());
+  thread_local Hits hits;
+  hits.reset(queue.size());
   MarchShared shared{queue, reader, lookup, voxels, params, knobs, out, hits};
   // Four groups, each phase of an iteration for all of them before the next phase: a ray's
   // march is a chain of dependent loads, and while one group waits for its gathers the

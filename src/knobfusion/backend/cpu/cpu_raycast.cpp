@@ -31,7 +31,7 @@ void cpu_cast_rays(const TsdfMap& map, const CpuBlockIndex& index, const RangeIm
   tbb::parallel_for(
       tbb::blocked_range<int>(0, range.tiles_y, 1), [&](const tbb::blocked_range<int>& tile_rows) {
         cpu::VoxelReader reader(index.entries(), index.params(), map.voxels());
-        cpu::RayQueue queue;
+        thread_local cpu::RayQueue queue;  // keeps its arrays from one task to the next
         for (int ty = tile_rows.begin(); ty < tile_rows.end(); ++ty) {
           queue.reset(kRangeTile * K.width);
           for (int tx = 0; tx < range.tiles_x; ++tx) {
