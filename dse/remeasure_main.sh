@@ -10,10 +10,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 kf=${KF_BINARY:-build/knobfusion}
 name=${KF_REMEASURE:-main}
-db=out/dse/remeasure_$name.sqlite
+suffix=$([ "$name" = main ] || echo "_$name")  # main keeps the original file names
+db=out/dse/remeasure$suffix.sqlite
 study=pocl-remeasure-$name
-out=docs/dse/remeasure$([ "$name" = main ] || echo "_$name")
-if [ "$name" = main ]; then db=out/dse/remeasure.sqlite; fi
+out=docs/dse/remeasure$suffix
 mkdir -p out/dse docs/dse
 "$kf" dse run --db "$db" --study "$study" --method list --designs "dse/remeasure_$name.txt" \
   --space dse/spaces/depth_fusion_cpu.json --space dse/spaces/raycasting_cpu.json \

@@ -155,9 +155,7 @@ TEST(RaycastParity, SyntheticSceneWithoutTheBlockGrid) {
 // The vector ray set-up queues the same rays, in the same order, as the scalar one, for
 // rectangles of every shape (the lanes' pixel coordinates are computed in float).
 TEST(RaySetup, VectorQueueEqualsScalarQueueForEveryRectangle) {
-  MapConfig config;
-  TsdfMap map(config);
-  const kf_map_params params = map.params();
+  const kf_map_params params = TsdfMap(SyntheticMap::small_config()).params();
   const PinholeIntrinsics K = test::test_intrinsics();
   Pose T = Pose::Identity();
   T.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();

@@ -169,21 +169,21 @@ TEST(PngGray16Fast, DeclinesEveryDamagedFile) {
 // A header claiming far more pixels than its image data can inflate to (deflate expands at
 // most ~1032:1) is declined before the claimed size is allocated.
 TEST(PngGray16Fast, DeclinesAHeaderItsDataCannotFill) {
-  auto chunk = [](std::vector<unsigned char>& out, const char* type,
-                  const std::vector<unsigned char>& body) {
-    auto put32 = [&](std::uint32_t v) {
-      for (int i = 3; i >= 0; --i) out.push_back(static_cast<unsigned char>(v >> (8 * i)));
-    };
-    put32(static_cast<std::uint32_t>(body.size()));
+  auto put32 = [](std::vector<unsigned char>& out, std::uint32_t v) {  // big-endian
+    for (int i = 3; i >= 0; --i) out.push_back(static_cast<unsigned char>(v >> (8 * i)));
+  };
+  auto chunk = [&](std::vector<unsigned char>& out, const char* type,
+                   const std::vector<unsigned char>& body) {
+    put32(out, static_cast<std::uint32_t>(body.size()));
     std::vector<unsigned char> typed(type, type + 4);
     typed.insert(typed.end(), body.begin(), body.end());
     out.insert(out.end(), typed.begin(), typed.end());
-    put32(static_cast<std::uint32_t>(crc32(0, typed.data(), static_cast<uInt>(typed.size()))));
+    put32(out, static_cast<std::uint32_t>(crc32(0, typed.data(), static_cast<uInt>(typed.size()))));
   };
   const std::uint32_t side = 30000;  // 1.8 GB of 16-bit samples
   std::vector<unsigned char> ihdr;
-  for (std::uint32_t v : {side, side})
-    for (int i = 3; i >= 0; --i) ihdr.push_back(static_cast<unsigned char>(v >> (8 * i)));
+  put32(ihdr, side);
+  put32(ihdr, side);
   for (unsigned char b : {16, 0, 0, 0, 0}) ihdr.push_back(b);
   const std::vector<unsigned char> row(2 * side + 1, 0);
   std::vector<unsigned char> idat(compressBound(static_cast<uLong>(row.size())));

@@ -64,9 +64,7 @@ void CpuBlockIndex::rebuild_grid(const TsdfMap& map) {
   grid_.cells = grid_cells_.data();
   for (int slot : map.allocated_slots()) {
     const kf_hash_entry& e = map.entries()[slot];
-    grid_cells_[static_cast<std::size_t>(e.x - grid_.origin[0]) +
-                static_cast<std::size_t>(e.y - grid_.origin[1]) * grid_.stride_y +
-                static_cast<std::size_t>(e.z - grid_.origin[2]) * grid_.stride_z] = e.ptr;
+    grid_cells_[static_cast<std::size_t>(grid_.cell_of(e.x, e.y, e.z))] = e.ptr;
   }
 }
 
@@ -94,13 +92,9 @@ void CpuBlockIndex::insert(const kf_hash_entry& e) {
   // No grid: its box was too large, and blocks are only added (anything else rebuilds), so it
   // stays too large. (During rebuild() the grid is built after the table.)
   if (grid_.cells == nullptr) return;
-  const unsigned rx = static_cast<unsigned>(e.x - grid_.origin[0]);
-  const unsigned ry = static_cast<unsigned>(e.y - grid_.origin[1]);
-  const unsigned rz = static_cast<unsigned>(e.z - grid_.origin[2]);
-  if (rx < static_cast<unsigned>(grid_.size[0]) && ry < static_cast<unsigned>(grid_.size[1]) &&
-      rz < static_cast<unsigned>(grid_.size[2]))
-    grid_cells_[rx + static_cast<std::size_t>(ry) * grid_.stride_y +
-                static_cast<std::size_t>(rz) * grid_.stride_z] = e.ptr;
+  const long cell = grid_.cell_of(e.x, e.y, e.z);
+  if (cell >= 0)
+    grid_cells_[static_cast<std::size_t>(cell)] = e.ptr;
   else
     grid_stale_ = true;
 }

@@ -24,15 +24,20 @@ struct BlockGrid {
   int size[3] = {0, 0, 0};     // cells per axis
   int stride_y = 0, stride_z = 0;
 
-  // = kf_find_block on the index's table (cells must not be null).
-  int find(int bx, int by, int bz) const {
+  // The cell of block (bx, by, bz), or -1 outside the box.
+  long cell_of(int bx, int by, int bz) const {
     const unsigned rx = static_cast<unsigned>(bx - origin[0]);
     const unsigned ry = static_cast<unsigned>(by - origin[1]);
     const unsigned rz = static_cast<unsigned>(bz - origin[2]);
     if (rx >= static_cast<unsigned>(size[0]) || ry >= static_cast<unsigned>(size[1]) ||
         rz >= static_cast<unsigned>(size[2]))
       return -1;
-    return cells[rx + ry * stride_y + rz * stride_z];
+    return rx + static_cast<long>(ry) * stride_y + static_cast<long>(rz) * stride_z;
+  }
+  // = kf_find_block on the index's table (cells must not be null).
+  int find(int bx, int by, int bz) const {
+    const long cell = cell_of(bx, by, bz);
+    return cell < 0 ? -1 : cells[cell];
   }
 };
 

@@ -56,7 +56,9 @@ void cpu_splat_depths(const Image<float>& z_map, float fx, float voxel_m, float 
   });
   out.resize(width, height, 0.f);
   tbb::parallel_for(tbb::blocked_range<int>(0, height, 4), [&](const tbb::blocked_range<int>& r) {
-    std::vector<float> front(width), sum_w(width);
+    thread_local std::vector<float> front, sum_w;  // scratch rows, kept between frames
+    front.resize(width);
+    sum_w.resize(width);
     for (int y = r.begin(); y < r.end(); ++y)
       kf_combined_splat_row(z_map.data(), r_map.data(), width, height, y, mu_m, radius,
                             front.data(), &out.at(0, y), sum_w.data());
