@@ -104,7 +104,7 @@ def test_plans_are_valid_unique_and_deterministic():
         assert all(s.broken_rule(d) is None for d in a)
         assert a == sampling.plan(s, method, 60, seed=3) != sampling.plan(s, method, 60, seed=4)
     assert len(sampling.plan(space("raycasting_cpu"), "lhs", 500, 1)) == 96  # n > valid: all
-    assert len(sampling.plan(s, "full", None, 1)) == 15048
+    assert len(sampling.plan(s, "full", None, 1)) == 15264
 
 
 def test_lhs_is_stratified_in_every_margin_of_an_unconstrained_space():

@@ -18,7 +18,10 @@
 #define KF_GLOBAL __global
 #define KF_LOCAL __local
 #define KF_CONSTANT __constant
-#define KF_FN inline
+/* always_inline: PoCL's LLVM otherwise keeps a kernel's helpers as calls per work-item (the
+ * work-group function duplicates every call site), which blocks inlining of the per-voxel math
+ * and costs 1.5-2.5x in Depth Fusion (docs/benchmarks.md). */
+#define KF_FN inline __attribute__((always_inline))
 typedef uchar kf_uchar;
 typedef ushort kf_ushort;
 typedef uint kf_uint;

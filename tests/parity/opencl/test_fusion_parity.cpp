@@ -28,6 +28,35 @@ TEST_P(FusionParity, VoxelsMatchTheCpuBackend) {
   }
 }
 
+// VoxelVector rewrites the voxel loop with OpenCL vector types; each lane does the scalar
+// operations in order, so these forms must leave the very voxels the CPU backend leaves.
+class FusionVectorParity : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FusionVectorParity, VoxelsEqualTheCpuBackendExactly) {
+  KF_REQUIRE_OPENCL();
+  for (const test::ParityScene* scene : test::parity_scenes()) {
+    CpuMapBackend cpu(test::parity_map_config());
+    test::fuse_scene(cpu, *scene);
+    OpenClMapKnobs knobs;
+    knobs.fusion = KnobSet::parse(KernelKind::kFusion, GetParam());
+    validate_knob_set(knobs.fusion);
+    OpenClMapBackend device(test::parity_map_config(), test::parity_device(), knobs, scene->K.width,
+                            scene->K.height);
+    test::fuse_scene(device, *scene);
+    device.sync_to_host();
+    const test::VoxelDiff d = test::compare_voxels(cpu.map(), device.map());
+    EXPECT_TRUE(d.same_blocks) << scene->name;
+    EXPECT_EQ(d.max_sdf, 0) << scene->name << ": " << d.voxels_differing << " voxels differ";
+    EXPECT_EQ(d.max_weight, 0) << scene->name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Forms, FusionVectorParity,
+    ::testing::Values("xyz_loop=loop,entryid_loop=wi,entryid_num_wi=64,voxel_vector=16",
+                      "xyz_loop=loop,entryid_loop=wg,voxel_vector=8",
+                      "xyz_loop=loop,entryid_loop=loop,voxel_vector=16,xyz_unroll=4"));
+
 std::string knob_name(const ::testing::TestParamInfo<KnobSet>& info) {
   return info.param.hash_hex();
 }

@@ -4,7 +4,8 @@
  * paper's CSV: KF_VOXEL_CACHE, KF_XYZ_FLAT) plus
  *   KF_SDF_LOCAL  the projection map in local memory (one work-group: entryid_loop = loop)
  *   KF_SDF_RACE   0 atomic minimum of 64-bit keys (race-free), 1 unsynchronised
- *                 compare-and-store as in the paper, where parallel voxels may race */
+ *                 compare-and-store as in the paper, where parallel voxels may race
+ *   KF_VOXEL_VECTOR as Depth Fusion's (fusion_vector.h) */
 #if !KF_SDF_RACE
 #pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
 #pragma OPENCL EXTENSION cl_khr_int64_extended_atomics : enable
@@ -42,6 +43,7 @@
     }                                                                                         \
   } while (0)
 
+#define KF_VOXEL_VECTOR_EXTRAS 1 /* the key of every near-surface lane */
 #include "knobfusion/backend/opencl/kernels/fusion_body.h"
 
 #if KF_ENTRYID_LOOP == 0 && KF_XYZ_LOOP == 0

@@ -6,6 +6,8 @@
  *   KF_XYZ_LOOP_FLAT, KF_XYZ_UNROLL, KF_ENTRYID_UNROLL, KF_VOXEL_UNROLL, KF_VOXEL_OUT_UNROLL
  *   KF_DEPTH_LOCAL   the depth image in local memory (needs KF_HARDCODE_SIZE)
  *   KF_BRANCH_POS    read the voxel before (0) or after (1) the projection and depth tests
+ *   KF_VOXEL_VECTOR  (ours) 8 or 16 voxels per step of the voxel loop as OpenCL vectors
+ *                    (fusion_vector.h); 1 the scalar forms
  *   KF_COMPUTE_UNITS, KF_SIMD: FPGA attributes only.
  * Every form computes the same update (shared/tsdf_update.h); the knobs change only the
  * loop structure and memory traffic. */

@@ -7,6 +7,13 @@
 
 #include "knobfusion/backend/opencl/kernels/fusion_voxel.h"
 
+#ifndef KF_VOXEL_VECTOR
+#define KF_VOXEL_VECTOR 1
+#endif
+#ifndef KF_VOXEL_VECTOR_EXTRAS
+#define KF_VOXEL_VECTOR_EXTRAS KF_WITH_COLOR
+#endif
+
 /* The cache arrays live in local memory when the voxels are work-items of one group, else in
  * the work-item's private memory. */
 #if KF_XYZ_LOOP == 1
@@ -23,11 +30,11 @@
 
 /* One voxel (local index i) of the block at voxel origin (vx0, vy0, vz0): reads from `in`,
  * writes the result to `out` (the same array unless CacheVoxels = 2). */
-inline void fuse_voxel(KF_BLOCK_SPACE kf_voxel* in, KF_BLOCK_SPACE kf_voxel* out, int i, int vx0,
-                       int vy0, int vz0, KF_DEPTH_SPACE const float* depth, kf_intrinsics K,
-                       kf_pose T_C_W, kf_map_params params, __global const uchar* color,
-                       __global kf_voxel_rgb* colors, int color_base, int slot,
-                       KF_KEYS_SPACE kf_ulong* keys) {
+KF_FN void fuse_voxel(KF_BLOCK_SPACE kf_voxel* in, KF_BLOCK_SPACE kf_voxel* out, int i, int vx0,
+                      int vy0, int vz0, KF_DEPTH_SPACE const float* depth, kf_intrinsics K,
+                      kf_pose T_C_W, kf_map_params params, __global const uchar* color,
+                      __global kf_voxel_rgb* colors, int color_base, int slot,
+                      KF_KEYS_SPACE kf_ulong* keys) {
   const int x = i & 7, y = (i >> 3) & 7, z = i >> 6;
 #if KF_BRANCH_POS == 0
   kf_voxel v = in[i];
@@ -53,13 +60,23 @@ inline void fuse_voxel(KF_BLOCK_SPACE kf_voxel* in, KF_BLOCK_SPACE kf_voxel* out
 #endif
 }
 
+#if KF_VOXEL_VECTOR > 1
+#include "knobfusion/backend/opencl/kernels/fusion_vector.h"
+#endif
+
 /* All 512 voxels of one block by one work-item. */
-inline void fuse_block_loop(KF_BLOCK_SPACE kf_voxel* in, KF_BLOCK_SPACE kf_voxel* out, int vx0,
-                            int vy0, int vz0, KF_DEPTH_SPACE const float* depth, kf_intrinsics K,
-                            kf_pose T_C_W, kf_map_params params, __global const uchar* color,
-                            __global kf_voxel_rgb* colors, int color_base, int slot,
-                            KF_KEYS_SPACE kf_ulong* keys) {
-#if KF_XYZ_LOOP_FLAT
+KF_FN void fuse_block_loop(KF_BLOCK_SPACE kf_voxel* in, KF_BLOCK_SPACE kf_voxel* out, int vx0,
+                           int vy0, int vz0, KF_DEPTH_SPACE const float* depth, kf_intrinsics K,
+                           kf_pose T_C_W, kf_map_params params, __global const uchar* color,
+                           __global kf_voxel_rgb* colors, int color_base, int slot,
+                           KF_KEYS_SPACE kf_ulong* keys) {
+#if KF_VOXEL_VECTOR > 1
+  KF_UNROLL(KF_XYZ_UNROLL)
+  for (int i0 = 0; i0 < KF_BLOCK_VOXELS; i0 += KF_VOXEL_VECTOR)
+    fuse_voxels_vector(in, i0, vx0, vy0, vz0, depth, K, T_C_W, params, color, colors, color_base,
+                       slot, keys);
+  (void)out;
+#elif KF_XYZ_LOOP_FLAT
   KF_UNROLL(KF_XYZ_UNROLL)
   for (int i = 0; i < KF_BLOCK_VOXELS; ++i)
     fuse_voxel(in, out, i, vx0, vy0, vz0, depth, K, T_C_W, params, color, colors, color_base, slot,
@@ -78,12 +95,12 @@ inline void fuse_block_loop(KF_BLOCK_SPACE kf_voxel* in, KF_BLOCK_SPACE kf_voxel
 /* Fuses block `slot` of the hash table: the voxel loop or this work-item's voxel, with the
  * block cached as CacheVoxels says. `lid` is the voxel of this work-item when voxels are
  * work-items. Cache arrays are passed in (local arrays must be declared at kernel scope). */
-inline void fuse_block(int slot, int lid, __global const kf_hash_entry* entries,
-                       __global kf_voxel* voxels, KF_CACHE_SPACE kf_voxel* cache_in,
-                       KF_CACHE_SPACE kf_voxel* cache_out, KF_DEPTH_SPACE const float* depth,
-                       kf_intrinsics K, kf_pose T_C_W, kf_map_params params,
-                       __global const uchar* color, __global kf_voxel_rgb* colors,
-                       KF_KEYS_SPACE kf_ulong* keys) {
+KF_FN void fuse_block(int slot, int lid, __global const kf_hash_entry* entries,
+                      __global kf_voxel* voxels, KF_CACHE_SPACE kf_voxel* cache_in,
+                      KF_CACHE_SPACE kf_voxel* cache_out, KF_DEPTH_SPACE const float* depth,
+                      kf_intrinsics K, kf_pose T_C_W, kf_map_params params,
+                      __global const uchar* color, __global kf_voxel_rgb* colors,
+                      KF_KEYS_SPACE kf_ulong* keys) {
   const kf_hash_entry e = entries[slot];
   __global kf_voxel* block = voxels + e.ptr * KF_BLOCK_VOXELS;
   const int vx0 = e.x * KF_BLOCK_SIZE, vy0 = e.y * KF_BLOCK_SIZE, vz0 = e.z * KF_BLOCK_SIZE;
@@ -151,13 +168,13 @@ inline void fuse_block(int slot, int lid, __global const kf_hash_entry* entries,
 #endif
 
 /* The visible blocks in the loop form EntryIdLoop selects (launch geometry: fusion.cl). */
-inline void fuse_visible_blocks(__global const int* visible_slots, int num_visible,
-                                __global const kf_hash_entry* entries, __global kf_voxel* voxels,
-                                KF_CACHE_SPACE kf_voxel* cache_in,
-                                KF_CACHE_SPACE kf_voxel* cache_out,
-                                KF_DEPTH_SPACE const float* depth, kf_intrinsics K, kf_pose T_C_W,
-                                kf_map_params params, __global const uchar* color,
-                                __global kf_voxel_rgb* colors, KF_KEYS_SPACE kf_ulong* keys) {
+KF_FN void fuse_visible_blocks(__global const int* visible_slots, int num_visible,
+                               __global const kf_hash_entry* entries, __global kf_voxel* voxels,
+                               KF_CACHE_SPACE kf_voxel* cache_in,
+                               KF_CACHE_SPACE kf_voxel* cache_out,
+                               KF_DEPTH_SPACE const float* depth, kf_intrinsics K, kf_pose T_C_W,
+                               kf_map_params params, __global const uchar* color,
+                               __global kf_voxel_rgb* colors, KF_KEYS_SPACE kf_ulong* keys) {
 #if KF_ENTRYID_LOOP == 0
   const int lid = KF_XYZ_LOOP == 1 ? (int)get_local_id(0) : 0;
   KF_UNROLL(KF_ENTRYID_UNROLL)

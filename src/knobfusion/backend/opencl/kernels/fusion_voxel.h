@@ -15,9 +15,8 @@
 #endif
 
 /* The pixel whose depth updates voxel (vx, vy, vz), with eta = depth - z; -1 when none. */
-inline int kf_observe_voxel(KF_DEPTH_SPACE const float* depth, kf_intrinsics K, kf_pose T_C_W,
-                            kf_map_params params, int vx, int vy, int vz, float* eta,
-                            float* z_out) {
+KF_FN int kf_observe_voxel(KF_DEPTH_SPACE const float* depth, kf_intrinsics K, kf_pose T_C_W,
+                           kf_map_params params, int vx, int vy, int vz, float* eta, float* z_out) {
   const kf_float3 p_W = kf_f3((float)vx * params.voxel_size_m, (float)vy * params.voxel_size_m,
                               (float)vz * params.voxel_size_m);
   float z_C;
@@ -31,7 +30,7 @@ inline int kf_observe_voxel(KF_DEPTH_SPACE const float* depth, kf_intrinsics K, 
 }
 
 /* Copies the whole depth image into local memory, all work-items of the group helping. */
-inline void kf_load_depth_local(__global const float* depth, __local float* depth_local, int n) {
+KF_FN void kf_load_depth_local(__global const float* depth, __local float* depth_local, int n) {
   for (int i = (int)get_local_id(0); i < n; i += (int)get_local_size(0)) depth_local[i] = depth[i];
   barrier(CLK_LOCAL_MEM_FENCE);
 }

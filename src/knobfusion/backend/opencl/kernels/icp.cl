@@ -21,12 +21,12 @@
 #define KF_HIDX(i, j) ((i) * ((i) + 1) / 2 + (j))
 
 /* One pixel's weighted terms into t[30]; returns 0 when the pixel has no match. */
-inline int pixel_terms(int x, int y, __global const float* depth,
-                       __global const float4* depth_normals, int use_normals, kf_intrinsics K,
-                       kf_pose T_W_C, kf_pose T_V_W, kf_intrinsics K_V,
-                       __global const kf_float4* model_points,
-                       __global const kf_float4* model_normals, kf_icp_params params,
-                       float huber_delta, int rotation_only, float* t) {
+KF_FN int pixel_terms(int x, int y, __global const float* depth,
+                      __global const float4* depth_normals, int use_normals, kf_intrinsics K,
+                      kf_pose T_W_C, kf_pose T_V_W, kf_intrinsics K_V,
+                      __global const kf_float4* model_points,
+                      __global const kf_float4* model_normals, kf_icp_params params,
+                      float huber_delta, int rotation_only, float* t) {
   const float d = depth[x + y * K.width];
   if (!(d > 0.0f)) return 0;
   kf_float4 n_C;
@@ -71,7 +71,7 @@ inline int pixel_terms(int x, int y, __global const float* depth,
 }
 
 /* Adds t into the running sums as the sum-type knobs say. `slot` rotates the shift register. */
-inline void accumulate(float sums[KF_SHIFT_REGISTER][KF_ICP_TERMS], const float* t, int slot) {
+KF_FN void accumulate(float sums[KF_SHIFT_REGISTER][KF_ICP_TERMS], const float* t, int slot) {
 #if KF_HESSIAN_SUMTYPE == 0
   for (int k = 0; k < 21; ++k) sums[0][KF_H + k] += t[KF_H + k];
 #elif KF_HESSIAN_SUMTYPE == 1

@@ -28,7 +28,7 @@ __kernel void init_blocks(__global kf_voxel* voxels, __global kf_voxel_rgb* colo
   }
 }
 
-inline kf_float3 xyz4(float4 v) {
+KF_FN kf_float3 xyz4(float4 v) {
   return kf_f3(v.x, v.y, v.z);
 }
 

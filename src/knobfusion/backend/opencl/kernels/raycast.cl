@@ -23,11 +23,11 @@
 /* The near plane of a ray that does not start from the range image (CPU backend: the same). */
 #define KF_RAY_NEAR_M 0.05f
 
-inline void cast_pixel(int x, int y, KF_HASH_SPACE const kf_hash_entry* entries,
-                       KF_VOXEL_SPACE const kf_voxel* voxels, kf_map_params params, kf_pose T_W_C,
-                       kf_intrinsics K, __global const float* range_min,
-                       __global const float* range_max, int tiles_x, float max_depth_m,
-                       __global float4* points) {
+KF_FN void cast_pixel(int x, int y, KF_HASH_SPACE const kf_hash_entry* entries,
+                      KF_VOXEL_SPACE const kf_voxel* voxels, kf_map_params params, kf_pose T_W_C,
+                      kf_intrinsics K, __global const float* range_min,
+                      __global const float* range_max, int tiles_x, float max_depth_m,
+                      __global float4* points) {
   const int tile = (y / 8) * tiles_x + x / 8; /* kRangeTile = 8 */
   const float lo = range_min[tile], hi = range_max[tile];
   float4 out = (float4)(0.0f, 0.0f, 0.0f, 0.0f);

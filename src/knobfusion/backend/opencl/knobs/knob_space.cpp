@@ -109,6 +109,14 @@ KnobSpace make_fusion() {
        1,
        {},
        "read the voxel before the projection (0) or after the depth tests (1)"},
+      {"voxel_vector",
+       "",
+       "",
+       {1, 8, 16},
+       1,
+       {},
+       "ours: voxels per work-item step as an OpenCL vector (8: an x-row, 16: two), every lane "
+       "updated branch-free; 1 the scalar forms"},
   };
   auto v = [](const KnobSet& k, const char* n) { return k.get(n); };
   s.rules = {
@@ -142,6 +150,14 @@ KnobSpace make_fusion() {
        [=](const KnobSet& k) { return v(k, "depth_local") == 0 || v(k, "hardcode_size") == 1; }},
       {"F8", "simd > 1 needs work-items for the voxels (xyz_loop = wi)",
        [=](const KnobSet& k) { return v(k, "simd") == 1 || v(k, "xyz_loop") == kWorkItems; }},
+      {"F9",
+       "voxel_vector > 1 needs a voxel loop without a block cache (xyz_loop = loop, "
+       "xyz_loop_flat = 1, cache_voxels = 0) and has no branch to place (branch_pos = 1)",
+       [=](const KnobSet& k) {
+         return v(k, "voxel_vector") == 1 ||
+                (v(k, "xyz_loop") == kLoop && v(k, "xyz_loop_flat") == 1 &&
+                 v(k, "cache_voxels") == 0 && v(k, "branch_pos") == 1);
+       }},
   };
   return s;
 }
@@ -300,6 +316,7 @@ KnobSpace make_combined() {
        0,
        {"atomic", "race"},
        "projection-map update: 0 race-free (64-bit atomic min), 1 unsynchronised as in the paper"},
+      {"voxel_vector", "", "", {1, 8, 16}, 1, {}, "ours: as voxel_vector of Depth Fusion"},
   };
   auto v = [](const KnobSet& k, const char* n) { return k.get(n); };
   s.rules = {
@@ -334,6 +351,13 @@ KnobSpace make_combined() {
        [=](const KnobSet& k) {
          return v(k, "sdf_race") == 0 ||
                 !(v(k, "entryid_loop") == kLoop && v(k, "xyz_loop") == kLoop);
+       }},
+      {"C9",
+       "voxel_vector > 1 needs a voxel loop without a block cache (xyz_loop = loop, xyz_flat = 1, "
+       "voxel_cache = 0)",
+       [=](const KnobSet& k) {
+         return v(k, "voxel_vector") == 1 ||
+                (v(k, "xyz_loop") == kLoop && v(k, "xyz_flat") == 1 && v(k, "voxel_cache") == 0);
        }},
   };
   return s;

@@ -1,0 +1,133 @@
+/* VoxelVector (ours): one work-item updates KF_VOXEL_VECTOR consecutive voxels of a block (one
+ * x-row of 8, or two rows of 16) with OpenCL vector types, instead of leaving the
+ * vectorisation to the device compiler. PoCL's LLVM vectorises neither the voxel loop nor the
+ * work-item loop of the scalar forms (the pose and projection arithmetic is SLP-packed into
+ * float2 first, which the loop vectoriser cannot widen); a float16 form becomes AVX-512 code
+ * directly. Each lane does exactly the scalar operations of shared/tsdf_update.h in the same
+ * order (FP_CONTRACT off, correctly rounded division), so the voxels are the scalar forms' to
+ * the bit; the depth image is gathered lane by lane. The voxel layout {short sdf; uchar w;
+ * uchar pad} is read as one little-endian uint: sdf in the low 16 bits, w in the next 8. */
+#ifndef KF_FUSION_VECTOR_H
+#define KF_FUSION_VECTOR_H
+
+#ifndef __ENDIAN_LITTLE__
+#error "VoxelVector reads voxels as little-endian uints; this device is big-endian"
+#endif
+
+#define KF_VTYPE_(t, n) t##n
+#define KF_VTYPE(t, n) KF_VTYPE_(t, n)
+typedef KF_VTYPE(float, KF_VOXEL_VECTOR) kf_vfloat;
+typedef KF_VTYPE(int, KF_VOXEL_VECTOR) kf_vint;
+typedef KF_VTYPE(uint, KF_VOXEL_VECTOR) kf_vuint;
+#define KF_VLOAD KF_VTYPE(vload, KF_VOXEL_VECTOR)
+#define KF_VSTORE KF_VTYPE(vstore, KF_VOXEL_VECTOR)
+#define KF_VCONVERT_FLOAT KF_VTYPE(convert_float, KF_VOXEL_VECTOR)
+#define KF_VCONVERT_INT KF_VTYPE(convert_int, KF_VOXEL_VECTOR)
+#define KF_VAS_INT KF_VTYPE(as_int, KF_VOXEL_VECTOR)
+#define KF_VAS_UINT KF_VTYPE(as_uint, KF_VOXEL_VECTOR)
+
+#if KF_VOXEL_VECTOR == 16
+#define KF_VLANES ((kf_vint)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15))
+#define KF_VGATHER(out, base, index)                                                \
+  do {                                                                              \
+    (out) = (kf_vfloat)((base)[(index).s0], (base)[(index).s1], (base)[(index).s2], \
+                        (base)[(index).s3], (base)[(index).s4], (base)[(index).s5], \
+                        (base)[(index).s6], (base)[(index).s7], (base)[(index).s8], \
+                        (base)[(index).s9], (base)[(index).sa], (base)[(index).sb], \
+                        (base)[(index).sc], (base)[(index).sd], (base)[(index).se], \
+                        (base)[(index).sf]);                                        \
+  } while (0)
+#elif KF_VOXEL_VECTOR == 8
+#define KF_VLANES ((kf_vint)(0, 1, 2, 3, 4, 5, 6, 7))
+#define KF_VGATHER(out, base, index)                                                \
+  do {                                                                              \
+    (out) = (kf_vfloat)((base)[(index).s0], (base)[(index).s1], (base)[(index).s2], \
+                        (base)[(index).s3], (base)[(index).s4], (base)[(index).s5], \
+                        (base)[(index).s6], (base)[(index).s7]);                    \
+  } while (0)
+#else
+#error "KF_VOXEL_VECTOR must be 8 or 16"
+#endif
+
+/* Voxels i0 .. i0 + KF_VOXEL_VECTOR - 1 of the block at voxel origin (vx0, vy0, vz0), updated in
+ * place. Lanes the depth does not update keep their voxel (a select; the work-item owns the
+ * block). The per-lane extras of the including kernel (KF_AFTER_UPDATE, colour) run for the
+ * updated lanes only. */
+KF_FN void fuse_voxels_vector(KF_BLOCK_SPACE kf_voxel* block, int i0, int vx0, int vy0, int vz0,
+                              KF_DEPTH_SPACE const float* depth, kf_intrinsics K, kf_pose T_C_W,
+                              kf_map_params params, __global const uchar* color,
+                              __global kf_voxel_rgb* colors, int color_base, int slot,
+                              KF_KEYS_SPACE kf_ulong* keys) {
+  const kf_vint i = i0 + KF_VLANES;
+  const float voxel_m = params.voxel_size_m;
+  /* kf_observe_voxel: p_W = (float)(v0 + xyz) * voxel, then kf_pose_apply row by row. */
+  const kf_vfloat px = KF_VCONVERT_FLOAT(vx0 + (i & 7)) * voxel_m;
+  const kf_vfloat py = KF_VCONVERT_FLOAT(vy0 + ((i >> 3) & 7)) * voxel_m;
+  const kf_vfloat pz = KF_VCONVERT_FLOAT(vz0 + (i >> 6)) * voxel_m;
+  const float* m = T_C_W.m;
+  const kf_vfloat cx = ((m[0] * px + m[1] * py) + m[2] * pz) + m[3];
+  const kf_vfloat cy = ((m[4] * px + m[5] * py) + m[6] * pz) + m[7];
+  const kf_vfloat cz = ((m[8] * px + m[9] * py) + m[10] * pz) + m[11];
+  /* kf_voxel_pixel (kf_project, kf_pixel_inside) without a branch: the conversions see 0
+   * where the voxel falls outside the image. */
+  const kf_vfloat inv_z = 1.0f / cz;
+  const kf_vfloat u = K.fx * cx * inv_z + K.cx;
+  const kf_vfloat v = K.fy * cy * inv_z + K.cy;
+  const kf_vint outside = (cz <= 0.0f) | (u < 1.0f) | (u > (float)(K.width - 2)) | (v < 1.0f) |
+                          (v > (float)(K.height - 2));
+  const kf_vfloat u_in = select(u, (kf_vfloat)0.0f, outside);
+  const kf_vfloat v_in = select(v, (kf_vfloat)0.0f, outside);
+  const kf_vint pixel = select(
+      KF_VCONVERT_INT(u_in + 0.5f) + KF_VCONVERT_INT(v_in + 0.5f) * K.width, (kf_vint)0, outside);
+  kf_vfloat d;
+  KF_VGATHER(d, depth, pixel);
+  /* kf_tsdf_accepts */
+  const kf_vfloat eta = d - cz;
+  const kf_vint accept = ~outside & (d > 0.0f) & (eta >= -params.mu_m);
+  /* kf_tsdf_update on the raw voxels */
+  KF_BLOCK_SPACE uint* raw_block = (KF_BLOCK_SPACE uint*)block;
+  const kf_vuint raw = KF_VLOAD(0, raw_block + i0);
+  const kf_vfloat old_sdf = KF_VCONVERT_FLOAT(KF_VAS_INT(raw << 16) >> 16) * (1.0f / KF_SDF_SCALE);
+  const kf_vint old_w_int = KF_VAS_INT((raw >> 16) & 0xffu);
+  const kf_vfloat old_w = KF_VCONVERT_FLOAT(old_w_int);
+  const kf_vfloat new_f = fmin((kf_vfloat)1.0f, eta / params.mu_m);
+  const kf_vfloat fused = (old_w * old_sdf + new_f) / (old_w + 1.0f);
+  const kf_vfloat scaled = fused * KF_SDF_SCALE;
+  const kf_vint sdf = KF_VCONVERT_INT(select(scaled - 0.5f, scaled + 0.5f, scaled >= 0.0f));
+  const kf_vint w = min(old_w_int + 1, params.max_weight);
+  const kf_vuint updated =
+      (raw & 0xff000000u) | (KF_VAS_UINT(w & 0xff) << 16) | (KF_VAS_UINT(sdf) & 0xffffu);
+  KF_VSTORE(select(raw, updated, KF_VAS_UINT(accept)), 0, raw_block + i0);
+#if KF_VOXEL_VECTOR_EXTRAS
+  /* The per-lane extras, only where a lane has one: the projection-map key wants |eta| <= mu,
+   * colour |eta| < mu / 2 (kf_combined_candidate, kf_color_update). Lanes through private
+   * arrays (portable lane access). */
+  const kf_vint near_surface = accept & (fabs(eta) <= params.mu_m);
+  if (any(near_surface)) {
+    int near_l[KF_VOXEL_VECTOR], pixel_l[KF_VOXEL_VECTOR], sdf_l[KF_VOXEL_VECTOR];
+    float eta_l[KF_VOXEL_VECTOR];
+    KF_VSTORE(near_surface, 0, near_l);
+    KF_VSTORE(pixel, 0, pixel_l);
+    KF_VSTORE(sdf, 0, sdf_l);
+    KF_VSTORE(eta, 0, eta_l);
+    for (int l = 0; l < KF_VOXEL_VECTOR; ++l) {
+      if (!near_l[l]) continue;
+      KF_AFTER_UPDATE(keys, pixel_l[l], eta_l[l], (short)sdf_l[l], slot, i0 + l);
+#if KF_WITH_COLOR
+      const int p = pixel_l[l];
+      colors[color_base + i0 + l] =
+          kf_color_update(colors[color_base + i0 + l], eta_l[l], params.mu_m, (float)color[3 * p],
+                          (float)color[3 * p + 1], (float)color[3 * p + 2], params.max_weight);
+#endif
+    }
+  }
+#else
+  (void)color;
+  (void)colors;
+  (void)color_base;
+  (void)slot;
+  (void)keys;
+#endif
+}
+
+#endif /* KF_FUSION_VECTOR_H */
