@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "knobfusion/backend/shared_conversions.hpp"
@@ -21,10 +22,13 @@ OpenClIcpBackend::OpenClIcpBackend(std::shared_ptr<ClDevice> device, KnobSet kno
     throw Error(
         fmt::format("knob set {} cannot run on this device: {}", knobs_.to_string(), *objection));
   if (knobs_.get("use_wi")) {
-    // Enough groups to fill the device a few times over; each writes one partial.
+    // Enough groups to fill the device a few times over (four per compute unit, at most 256);
+    // each writes one partial. A level gets fewer when it has fewer pixels (groups_for).
     const std::size_t wg = static_cast<std::size_t>(knobs_.get("wg_size"));
     const std::size_t pixels = static_cast<std::size_t>(width) * height;
-    groups_ = std::max<std::size_t>(1, std::min<std::size_t>(4 * 64, (pixels + wg - 1) / wg));
+    const std::size_t per_device =
+        std::clamp<std::size_t>(4 * std::size_t{device_->info().compute_units}, 1, 256);
+    groups_ = std::max<std::size_t>(1, std::min(per_device, (pixels + wg - 1) / wg));
   }
   try {
     cl::Context& ctx = device_->context();
@@ -72,9 +76,19 @@ void OpenClIcpBackend::upload(const IcpLevelData& level) {
   uploaded_version_ = level.data_version;
 }
 
+// Groups for a level of `pixels`: no more than its pixels fill. The work-items of a group that
+// has no pixel would still run the group's local-memory reduction, which on a CPU device costs
+// as much as the pixels (every coarse level of the pyramid paid for the finest one's groups).
+std::size_t OpenClIcpBackend::groups_for(std::size_t pixels) const {
+  if (!knobs_.get("use_wi")) return 1;
+  const std::size_t wg = static_cast<std::size_t>(knobs_.get("wg_size"));
+  return std::max<std::size_t>(1, std::min(groups_, (pixels + wg - 1) / wg));
+}
+
 NormalEquations OpenClIcpBackend::compute(const IcpLevelData& level, const Pose& T_W_C,
                                           const IcpPassSettings& settings) {
-  std::vector<float> partials(kTerms * groups_);
+  const std::size_t groups = groups_for(level.depth_m->size());
+  std::vector<float> partials(kTerms * groups);
   try {
     upload(level);
     cl::Kernel& k = kernel();
@@ -95,7 +109,7 @@ NormalEquations OpenClIcpBackend::compute(const IcpLevelData& level, const Pose&
     cl::CommandQueue& q = device_->queue();
     if (knobs_.get("use_wi")) {
       const std::size_t wg = static_cast<std::size_t>(knobs_.get("wg_size"));
-      q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(groups_ * wg), cl::NDRange(wg), nullptr,
+      q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(groups * wg), cl::NDRange(wg), nullptr,
                              &event);
     } else {
       q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(1), cl::NDRange(1), nullptr, &event);
@@ -110,7 +124,7 @@ NormalEquations OpenClIcpBackend::compute(const IcpLevelData& level, const Pose&
   }
   NormalEquations out;
   double sum[kTerms] = {};
-  for (std::size_t g = 0; g < groups_; ++g)
+  for (std::size_t g = 0; g < groups; ++g)
     for (int t = 0; t < kTerms; ++t) sum[t] += partials[g * kTerms + t];
   int idx = 0;
   for (int i = 0; i < 6; ++i) {

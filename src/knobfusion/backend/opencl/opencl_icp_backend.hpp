@@ -26,12 +26,13 @@ class OpenClIcpBackend final : public IcpBackend {
  private:
   void upload(const IcpLevelData& level);
   cl::Kernel& kernel();
+  std::size_t groups_for(std::size_t pixels) const;
 
   std::shared_ptr<ClDevice> device_;
   KnobSet knobs_;
   int width_, height_;
   cl::Buffer depth_, depth_normals_, model_points_, model_normals_, partials_;
-  std::size_t groups_ = 1;
+  std::size_t groups_ = 1;  // the most a level gets
   std::uint64_t uploaded_version_ = 0;
   const BuiltProgram* program_ = nullptr;
   cl::Kernel kernel_;

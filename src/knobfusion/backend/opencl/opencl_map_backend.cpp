@@ -105,26 +105,36 @@ cl::Kernel OpenClMapBackend::kernel(const std::string& file, const KnobSet* knob
   }
 }
 
-double OpenClMapBackend::run(cl::Kernel& k, const cl::NDRange& global, const cl::NDRange& local,
-                             const std::string& name) {
+void OpenClMapBackend::run(cl::Kernel& k, const cl::NDRange& global, const cl::NDRange& local,
+                           const std::string& name) {
   try {
     cl::Event event;
     device_->queue().enqueueNDRangeKernel(k, cl::NullRange, global, local, nullptr, &event);
-    event.wait();
-    const double ms = static_cast<double>(event.getProfilingInfo<CL_PROFILING_COMMAND_END>() -
-                                          event.getProfilingInfo<CL_PROFILING_COMMAND_START>()) /
-                      1e6;
-    kernel_ms_[name] = ms;
-    launches_ms_[name].push_back(ms);
-    return ms;
+    pending_.emplace_back(name, event);
   } catch (const cl::Error& e) {
     throw_cl_error(e, "running kernel " + name);
   }
 }
 
+// Kernels are not waited for one by one (each wait is a round trip to the device's threads
+// between kernels that the in-order queue serialises anyway): a stage ends here, and only then
+// are its kernels' profiled times read.
+void OpenClMapBackend::finish_stage() {
+  device_->queue().finish();
+  for (auto& [name, event] : pending_) {
+    const double ms = static_cast<double>(event.getProfilingInfo<CL_PROFILING_COMMAND_END>() -
+                                          event.getProfilingInfo<CL_PROFILING_COMMAND_START>()) /
+                      1e6;
+    kernel_ms_[name] = ms;
+    launches_ms_[name].push_back(ms);
+  }
+  pending_.clear();
+}
+
 void OpenClMapBackend::upload_changes() {
   TsdfMap::Changes changes = map_.take_changes();
   cl::CommandQueue& q = device_->queue();
+  std::vector<kf_hash_entry> values;  // read by a non-blocking write: lives to finish_stage
   if (changes.reset) {
     q.enqueueWriteBuffer(entries_, CL_TRUE, 0, sizeof(kf_hash_entry) * map_.entry_count(),
                          map_.entries());
@@ -132,7 +142,6 @@ void OpenClMapBackend::upload_changes() {
     std::sort(changes.slots.begin(), changes.slots.end());
     changes.slots.erase(std::unique(changes.slots.begin(), changes.slots.end()),
                         changes.slots.end());
-    std::vector<kf_hash_entry> values;
     values.reserve(changes.slots.size());
     for (int slot : changes.slots) values.push_back(map_.entries()[slot]);
     if (changes.slots.size() > change_capacity_) {
@@ -169,6 +178,7 @@ void OpenClMapBackend::upload_changes() {
     k.setArg(4, map_.config().with_color ? 1 : 0);
     run(k, cl::NDRange(changes.new_blocks.size() * KF_BLOCK_VOXELS), cl::NullRange, "init_blocks");
   }
+  finish_stage();  // the writes above read `changes` and `values`, which end here
 }
 
 void OpenClMapBackend::upload_visible() {
@@ -232,6 +242,7 @@ void OpenClMapBackend::integrate(const MapFrame& frame) {
     const auto [global, local] =
         block_loop_geometry(knobs_.fusion, static_cast<std::size_t>(num_visible_));
     run(k, global, local, "fuse");
+    finish_stage();
   } catch (const cl::Error& e) {
     throw_cl_error(e, "Depth Fusion");
   }
@@ -252,7 +263,7 @@ void OpenClMapBackend::download_maps(RaycastResult& out) {
                       out.points_W.data());
   q.enqueueReadBuffer(normals_, CL_FALSE, 0, sizeof(Float4) * out.normals_W.size(),
                       out.normals_W.data());
-  q.finish();
+  finish_stage();
 }
 
 void OpenClMapBackend::raycast(const PinholeIntrinsics& K, const Pose& T_W_C,

@@ -4,6 +4,9 @@
 // host allocation changed and the visible list, and downloads the model maps ICP needs.
 #include <map>
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "knobfusion/backend/map_backend.hpp"
 #include "knobfusion/backend/opencl/cl_device.hpp"
@@ -63,8 +66,10 @@ class OpenClMapBackend final : public MapBackend {
   // The arguments fusion.cl's fuse and combined.cl's combined share (0-9).
   void set_block_loop_args(cl::Kernel& k, const MapFrame& frame);
   void download_maps(RaycastResult& out);
-  double run(cl::Kernel& k, const cl::NDRange& global, const cl::NDRange& local,
-             const std::string& name);
+  // Enqueues a kernel; its time is read by finish_stage, which every stage ends with.
+  void run(cl::Kernel& k, const cl::NDRange& global, const cl::NDRange& local,
+           const std::string& name);
+  void finish_stage();
 
   std::shared_ptr<ClDevice> device_;
   OpenClMapKnobs knobs_;
@@ -78,6 +83,7 @@ class OpenClMapBackend final : public MapBackend {
   bool splat_rows_ = false;
   RangeImage range_;
   KernelTimes kernel_ms_;
+  std::vector<std::pair<std::string, cl::Event>> pending_;  // enqueued, not yet timed
   std::map<std::string, std::vector<double>> launches_ms_;
   std::map<std::string, std::pair<const BuiltProgram*, cl::Kernel>> kernels_;
 };
