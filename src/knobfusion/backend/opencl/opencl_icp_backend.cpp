@@ -24,11 +24,8 @@ OpenClIcpBackend::OpenClIcpBackend(std::shared_ptr<ClDevice> device, KnobSet kno
   if (knobs_.get("use_wi")) {
     // Enough groups to fill the device a few times over (four per compute unit, at most 256);
     // each writes one partial. A level gets fewer when it has fewer pixels (groups_for).
-    const std::size_t wg = static_cast<std::size_t>(knobs_.get("wg_size"));
-    const std::size_t pixels = static_cast<std::size_t>(width) * height;
-    const std::size_t per_device =
-        std::clamp<std::size_t>(4 * std::size_t{device_->info().compute_units}, 1, 256);
-    groups_ = std::max<std::size_t>(1, std::min(per_device, (pixels + wg - 1) / wg));
+    groups_ = std::clamp<std::size_t>(4 * std::size_t{device_->info().compute_units}, 1, 256);
+    groups_ = groups_for(static_cast<std::size_t>(width) * height);
   }
   try {
     cl::Context& ctx = device_->context();
@@ -81,8 +78,10 @@ void OpenClIcpBackend::upload(const IcpLevelData& level) {
 // as much as the pixels (every coarse level of the pyramid paid for the finest one's groups).
 std::size_t OpenClIcpBackend::groups_for(std::size_t pixels) const {
   if (!knobs_.get("use_wi")) return 1;
-  const std::size_t wg = static_cast<std::size_t>(knobs_.get("wg_size"));
-  return std::max<std::size_t>(1, std::min(groups_, (pixels + wg - 1) / wg));
+  // A work-item takes pixel_vector pixels a step.
+  const std::size_t per_group = static_cast<std::size_t>(knobs_.get("wg_size")) *
+                                static_cast<std::size_t>(knobs_.get("pixel_vector"));
+  return std::max<std::size_t>(1, std::min(groups_, (pixels + per_group - 1) / per_group));
 }
 
 NormalEquations OpenClIcpBackend::compute(const IcpLevelData& level, const Pose& T_W_C,

@@ -14,40 +14,8 @@
 #error "VoxelVector reads voxels as little-endian uints; this device is big-endian"
 #endif
 
-#define KF_VTYPE_(t, n) t##n
-#define KF_VTYPE(t, n) KF_VTYPE_(t, n)
-typedef KF_VTYPE(float, KF_VOXEL_VECTOR) kf_vfloat;
-typedef KF_VTYPE(int, KF_VOXEL_VECTOR) kf_vint;
-typedef KF_VTYPE(uint, KF_VOXEL_VECTOR) kf_vuint;
-#define KF_VLOAD KF_VTYPE(vload, KF_VOXEL_VECTOR)
-#define KF_VSTORE KF_VTYPE(vstore, KF_VOXEL_VECTOR)
-#define KF_VCONVERT_FLOAT KF_VTYPE(convert_float, KF_VOXEL_VECTOR)
-#define KF_VCONVERT_INT KF_VTYPE(convert_int, KF_VOXEL_VECTOR)
-#define KF_VAS_INT KF_VTYPE(as_int, KF_VOXEL_VECTOR)
-#define KF_VAS_UINT KF_VTYPE(as_uint, KF_VOXEL_VECTOR)
-
-#if KF_VOXEL_VECTOR == 16
-#define KF_VLANES ((kf_vint)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15))
-#define KF_VGATHER(out, base, index)                                                \
-  do {                                                                              \
-    (out) = (kf_vfloat)((base)[(index).s0], (base)[(index).s1], (base)[(index).s2], \
-                        (base)[(index).s3], (base)[(index).s4], (base)[(index).s5], \
-                        (base)[(index).s6], (base)[(index).s7], (base)[(index).s8], \
-                        (base)[(index).s9], (base)[(index).sa], (base)[(index).sb], \
-                        (base)[(index).sc], (base)[(index).sd], (base)[(index).se], \
-                        (base)[(index).sf]);                                        \
-  } while (0)
-#elif KF_VOXEL_VECTOR == 8
-#define KF_VLANES ((kf_vint)(0, 1, 2, 3, 4, 5, 6, 7))
-#define KF_VGATHER(out, base, index)                                                \
-  do {                                                                              \
-    (out) = (kf_vfloat)((base)[(index).s0], (base)[(index).s1], (base)[(index).s2], \
-                        (base)[(index).s3], (base)[(index).s4], (base)[(index).s5], \
-                        (base)[(index).s6], (base)[(index).s7]);                    \
-  } while (0)
-#else
-#error "KF_VOXEL_VECTOR must be 8 or 16"
-#endif
+#define KF_VW KF_VOXEL_VECTOR
+#include "knobfusion/backend/opencl/kernels/vector_lanes.h"
 
 /* Voxels i0 .. i0 + KF_VOXEL_VECTOR - 1 of the block at voxel origin (vx0, vy0, vz0), updated in
  * place. Lanes the depth does not update keep their voxel (a select; the work-item owns the

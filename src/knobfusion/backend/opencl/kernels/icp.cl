@@ -8,6 +8,8 @@
  *   KF_FLATTEN_LOOP      one pixel loop, or rows then columns
  *   KF_USE_WI            0 one work-item over all pixels; 1 work-groups of KF_WG_SIZE reducing
  *                        in local memory (each group writes one partial sum)
+ *   KF_PIXEL_VECTOR      (ours) 8 or 16 pixels per step as OpenCL vectors (icp_vector.h); 1 the
+ *                        scalar loop
  * The per-pixel residual and Jacobian are shared/icp.h's, the CPU backend's. Outputs per
  * partial: H (21 lower-triangular terms, row by row), g (6), sum w r^2, sum r^2, count. */
 #include "knobfusion/backend/opencl/kernels/kernel_common.h"
@@ -71,6 +73,10 @@ KF_FN int pixel_terms(int x, int y, __global const float* depth,
 }
 
 /* Adds t into the running sums as the sum-type knobs say. `slot` rotates the shift register. */
+#if KF_PIXEL_VECTOR > 1
+#include "knobfusion/backend/opencl/kernels/icp_vector.h"
+#endif
+
 KF_FN void accumulate(float sums[KF_SHIFT_REGISTER][KF_ICP_TERMS], const float* t, int slot) {
 #if KF_HESSIAN_SUMTYPE == 0
   for (int k = 0; k < 21; ++k) sums[0][KF_H + k] += t[KF_H + k];
@@ -119,6 +125,23 @@ __kernel KF_ICP_ATTRS void icp_terms(__global const float* depth,
 #else
   const int gid = 0, gsize = 1;
 #endif
+#if KF_PIXEL_VECTOR > 1
+  {
+    kf_vfloat vsums[KF_ICP_TERMS];
+    for (int k = 0; k < KF_ICP_TERMS; ++k) vsums[k] = 0.0f;
+    const int n = K.width * K.height;
+    for (int p0 = gid * KF_VW; p0 < n; p0 += gsize * KF_VW)
+      pixel_terms_vector(p0, n, depth, depth_normals, use_normals, K, T_W_C, T_V_W, K_V,
+                         model_points, model_normals, params, huber_delta, rotation_only, vsums);
+    (void)t;
+    (void)slot;
+    for (int k = 0; k < KF_ICP_TERMS; ++k) {
+      float lanes[KF_VW];
+      KF_VSTORE(vsums[k], 0, lanes);
+      for (int l = 0; l < KF_VW; ++l) sums[0][k] += lanes[l];
+    }
+  }
+#else
 #if KF_FLATTEN_LOOP
   for (int p = gid; p < K.width * K.height; p += gsize) {
     const int x = p % K.width, y = p / K.width;
@@ -132,6 +155,7 @@ __kernel KF_ICP_ATTRS void icp_terms(__global const float* depth,
       slot = slot + 1 == KF_SHIFT_REGISTER ? 0 : slot + 1;
     }
   }
+#endif
   /* Collapse the shift register. */
   for (int s = 1; s < KF_SHIFT_REGISTER; ++s)
     for (int k = 0; k < KF_ICP_TERMS; ++k) sums[0][k] += sums[s][k];

@@ -438,6 +438,14 @@ KnobSpace make_icp() {
        "0 one work-item over all pixels; 1 work-groups reducing in local memory (the paper's was "
        "disabled)"},
       {"wg_size", "", "", {32, 64, 128, 256}, 128, {}, "work-group size with use_wi = 1"},
+      {"pixel_vector",
+       "",
+       "",
+       {1, 8, 16},
+       1,
+       {},
+       "ours: pixels per work-item step as an OpenCL vector, one vector sum per term; 1 the "
+       "scalar loop"},
   };
   auto v = [](const KnobSet& k, const char* n) { return k.get(n); };
   s.rules = {
@@ -448,6 +456,14 @@ KnobSpace make_icp() {
        }},
       {"I2", "wg_size is 128 unless use_wi = 1",
        [=](const KnobSet& k) { return v(k, "wg_size") == 128 || v(k, "use_wi") == 1; }},
+      {"I3",
+       "pixel_vector > 1 needs the flat pixel loop (flatten_loop = 1) and sums without a shift "
+       "register (nabla_sumtype, hessian_sumtype not shift)",
+       [=](const KnobSet& k) {
+         return v(k, "pixel_vector") == 1 ||
+                (v(k, "flatten_loop") == 1 && v(k, "nabla_sumtype") != 2 &&
+                 v(k, "hessian_sumtype") != 2);
+       }},
   };
   return s;
 }

@@ -1,0 +1,47 @@
+/* OpenCL vector types of KF_VW lanes (8 or 16) for the kernels' explicitly vectorised forms
+ * (voxel_vector, pixel_vector): the types, loads and conversions by width, and gathers written
+ * lane by lane (OpenCL C has no gather; LLVM turns these into vgather on AVX-512). The
+ * including file defines KF_VW. */
+#ifndef KF_VECTOR_LANES_H
+#define KF_VECTOR_LANES_H
+
+#define KF_VTYPE_(t, n) t##n
+#define KF_VTYPE(t, n) KF_VTYPE_(t, n)
+typedef KF_VTYPE(float, KF_VW) kf_vfloat;
+typedef KF_VTYPE(int, KF_VW) kf_vint;
+typedef KF_VTYPE(uint, KF_VW) kf_vuint;
+#define KF_VLOAD KF_VTYPE(vload, KF_VW)
+#define KF_VSTORE KF_VTYPE(vstore, KF_VW)
+#define KF_VCONVERT_FLOAT KF_VTYPE(convert_float, KF_VW)
+#define KF_VCONVERT_INT KF_VTYPE(convert_int, KF_VW)
+#define KF_VAS_INT KF_VTYPE(as_int, KF_VW)
+#define KF_VAS_UINT KF_VTYPE(as_uint, KF_VW)
+
+/* out = (base[index.s0] FIELD, base[index.s1] FIELD, ...), FIELD empty or e.g. `.x`. */
+#if KF_VW == 16
+#define KF_VLANES ((kf_vint)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15))
+#define KF_VGATHER_FIELD(out, base, index, FIELD)                                                 \
+  do {                                                                                            \
+    (out) =                                                                                       \
+        (kf_vfloat)((base)[(index).s0] FIELD, (base)[(index).s1] FIELD, (base)[(index).s2] FIELD, \
+                    (base)[(index).s3] FIELD, (base)[(index).s4] FIELD, (base)[(index).s5] FIELD, \
+                    (base)[(index).s6] FIELD, (base)[(index).s7] FIELD, (base)[(index).s8] FIELD, \
+                    (base)[(index).s9] FIELD, (base)[(index).sa] FIELD, (base)[(index).sb] FIELD, \
+                    (base)[(index).sc] FIELD, (base)[(index).sd] FIELD, (base)[(index).se] FIELD, \
+                    (base)[(index).sf] FIELD);                                                    \
+  } while (0)
+#elif KF_VW == 8
+#define KF_VLANES ((kf_vint)(0, 1, 2, 3, 4, 5, 6, 7))
+#define KF_VGATHER_FIELD(out, base, index, FIELD)                                                 \
+  do {                                                                                            \
+    (out) =                                                                                       \
+        (kf_vfloat)((base)[(index).s0] FIELD, (base)[(index).s1] FIELD, (base)[(index).s2] FIELD, \
+                    (base)[(index).s3] FIELD, (base)[(index).s4] FIELD, (base)[(index).s5] FIELD, \
+                    (base)[(index).s6] FIELD, (base)[(index).s7] FIELD);                          \
+  } while (0)
+#else
+#error "vector forms take 8 or 16 lanes"
+#endif
+#define KF_VGATHER(out, base, index) KF_VGATHER_FIELD(out, base, index, )
+
+#endif /* KF_VECTOR_LANES_H */
