@@ -26,17 +26,17 @@ std::vector<KnobPreset> make_presets() {
       make("default", "every knob at its default", "", "", "", ""),
       // The fastest designs measured on PoCL (docs/dse/, docs/benchmarks.md) that keep the
       // pipeline's accuracy knobs: interpolated and refined ray casting, interpolated ICP
-      // lookups, a race-free Combined kernel; the vector voxel loop (voxel_vector) in Depth
-      // Fusion and Combined (2-core Xeon, 100 frames of fr1/xyz, dse/remeasure_main.sh).
+      // lookups, a race-free Combined kernel; the vector loops (voxel_vector, pixel_vector) of
+      // Depth Fusion, Combined and ICP (2-core Xeon, 100 frames of fr1/xyz, dse/remeasure_main.sh).
       make("cpu-fast", "fastest designs measured on a CPU OpenCL device (PoCL, docs/dse/)",
            "xyz_loop=loop,entryid_loop=wi,entryid_num_wi=64,hardcode_size=1,cache_voxels=0,"
            "xyz_loop_flat=1,xyz_unroll=1,depth_local=0,branch_pos=1,voxel_vector=16",
            "interpolate=1,refine=1,index_cache=1,hardcode_size=0,use_wi=1,minmax=both",
            "sdf_local=0,hardcode_size=1,depth_local=0,entryid_loop=wi,entryid_num_wi=64,xyz_loop="
            "loop,voxel_cache=0,xyz_flat=1,xyz_unroll=1,sdf_race=atomic,voxel_vector=16",
-           "point_interpolation=1,normal_interpolation=1,nabla_unroll=0,hessian_unroll=0,branch=0,"
+           "point_interpolation=1,normal_interpolation=1,nabla_unroll=1,hessian_unroll=1,branch=1,"
            "nabla_sumtype=unrolled,hessian_sumtype=unrolled,shift_register=2,flatten_loop=1,use_"
-           "wi=1,wg_size=128"),
+           "wi=1,wg_size=32,pixel_vector=16"),
       // Wide work-groups, the block in local memory: the usual shape for GPUs.
       make("gpu", "a GPU-shaped design: a work-group per block, voxels as work-items, local caches",
            "entryid_loop=wg,xyz_loop=wi,cache_voxels=1,branch_pos=1",
