@@ -103,7 +103,7 @@ def test_plans_are_valid_unique_and_deterministic():
         assert len(a) == len(set(a)) == 60
         assert all(s.broken_rule(d) is None for d in a)
         assert a == sampling.plan(s, method, 60, seed=3) != sampling.plan(s, method, 60, seed=4)
-    assert len(sampling.plan(space("raycasting_cpu"), "lhs", 500, 1)) == 96  # n > valid: all
+    assert len(sampling.plan(space("raycasting_cpu"), "lhs", 500, 1)) == 192  # n > valid: all
     assert len(sampling.plan(s, "full", None, 1)) == 15264
 
 

@@ -289,9 +289,12 @@ void OpenClMapBackend::raycast(const PinholeIntrinsics& K, const Pose& T_W_C,
     k.setArg(7, range_.tiles_x);
     k.setArg(8, settings.max_depth_m);
     k.setArg(9, points_);
-    if (knobs_.raycast.get("use_wi"))
-      run(k, cl::NDRange(round_up(width_, 8), round_up(height_, 8)), cl::NDRange(8, 8), "raycast");
-    else
+    if (knobs_.raycast.get("use_wi")) {
+      // ray_vector rays of a row per work-item
+      const int per_item = knobs_.raycast.get("ray_vector");
+      run(k, cl::NDRange(round_up((width_ + per_item - 1) / per_item, 8), round_up(height_, 8)),
+          cl::NDRange(8, 8), "raycast");
+    } else
       run(k, cl::NDRange(1), cl::NDRange(1), "raycast");
     out.K = K;
     out.T_W_C = T_W_C;

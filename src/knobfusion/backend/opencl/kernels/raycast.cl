@@ -8,6 +8,8 @@
  *   KF_MINMAX                   0 march from the camera to max depth, 1 end from the range
  *                               image, 2 start and end from it
  *   KF_HARDCODE_SIZE            the image size as a compile-time constant
+ *   KF_RAY_VECTOR               (ours) 8 or 16 rays of a row per work-item, marched in lock
+ *                               step as OpenCL vectors (raycast_vector.h); 1 a ray each
  * The march itself is shared/raycast.h's kf_cast_ray, the CPU backend's. */
 #include "knobfusion/backend/opencl/kernels/kernel_common.h"
 
@@ -22,6 +24,10 @@
 
 /* The near plane of a ray that does not start from the range image (CPU backend: the same). */
 #define KF_RAY_NEAR_M 0.05f
+
+#if KF_RAY_VECTOR > 1
+#include "knobfusion/backend/opencl/kernels/raycast_vector.h"
+#endif
 
 KF_FN void cast_pixel(int x, int y, KF_HASH_SPACE const kf_hash_entry* entries,
                       KF_VOXEL_SPACE const kf_voxel* voxels, kf_map_params params, kf_pose T_W_C,
@@ -59,7 +65,12 @@ __kernel KF_RAYCAST_ATTRS void raycast(KF_HASH_SPACE const kf_hash_entry* entrie
                                        __global const float* range_max, int tiles_x,
                                        float max_depth_m, __global float4* points) {
   KF_IMAGE_SIZE(K);
-#if KF_USE_WI
+#if KF_USE_WI && KF_RAY_VECTOR > 1
+  const int x0 = (int)get_global_id(0) * KF_RAY_VECTOR, y = (int)get_global_id(1);
+  if (x0 < K.width && y < K.height)
+    cast_pixels_vector(x0, y, entries, voxels, params, T_W_C, K, range_min, range_max, tiles_x,
+                       max_depth_m, points);
+#elif KF_USE_WI
   const int x = (int)get_global_id(0), y = (int)get_global_id(1);
   if (x < K.width && y < K.height)
     cast_pixel(x, y, entries, voxels, params, T_W_C, K, range_min, range_max, tiles_x, max_depth_m,

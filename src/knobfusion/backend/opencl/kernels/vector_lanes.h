@@ -17,31 +17,36 @@ typedef KF_VTYPE(uint, KF_VW) kf_vuint;
 #define KF_VAS_INT KF_VTYPE(as_int, KF_VW)
 #define KF_VAS_UINT KF_VTYPE(as_uint, KF_VW)
 
-/* out = (base[index.s0] FIELD, base[index.s1] FIELD, ...), FIELD empty or e.g. `.x`. */
+/* out = (T)(base[index.s0] FIELD, base[index.s1] FIELD, ...) as vector type VT of element type
+ * T, FIELD empty or e.g. `.x`. */
 #if KF_VW == 16
 #define KF_VLANES ((kf_vint)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15))
-#define KF_VGATHER_FIELD(out, base, index, FIELD)                                                 \
-  do {                                                                                            \
-    (out) =                                                                                       \
-        (kf_vfloat)((base)[(index).s0] FIELD, (base)[(index).s1] FIELD, (base)[(index).s2] FIELD, \
-                    (base)[(index).s3] FIELD, (base)[(index).s4] FIELD, (base)[(index).s5] FIELD, \
-                    (base)[(index).s6] FIELD, (base)[(index).s7] FIELD, (base)[(index).s8] FIELD, \
-                    (base)[(index).s9] FIELD, (base)[(index).sa] FIELD, (base)[(index).sb] FIELD, \
-                    (base)[(index).sc] FIELD, (base)[(index).sd] FIELD, (base)[(index).se] FIELD, \
-                    (base)[(index).sf] FIELD);                                                    \
+#define KF_VGATHER_T(out, VT, T, base, index, FIELD)                            \
+  do {                                                                          \
+    (out) = (VT)((T)((base)[(index).s0] FIELD), (T)((base)[(index).s1] FIELD),  \
+                 (T)((base)[(index).s2] FIELD), (T)((base)[(index).s3] FIELD),  \
+                 (T)((base)[(index).s4] FIELD), (T)((base)[(index).s5] FIELD),  \
+                 (T)((base)[(index).s6] FIELD), (T)((base)[(index).s7] FIELD),  \
+                 (T)((base)[(index).s8] FIELD), (T)((base)[(index).s9] FIELD),  \
+                 (T)((base)[(index).sa] FIELD), (T)((base)[(index).sb] FIELD),  \
+                 (T)((base)[(index).sc] FIELD), (T)((base)[(index).sd] FIELD),  \
+                 (T)((base)[(index).se] FIELD), (T)((base)[(index).sf] FIELD)); \
   } while (0)
 #elif KF_VW == 8
 #define KF_VLANES ((kf_vint)(0, 1, 2, 3, 4, 5, 6, 7))
-#define KF_VGATHER_FIELD(out, base, index, FIELD)                                                 \
-  do {                                                                                            \
-    (out) =                                                                                       \
-        (kf_vfloat)((base)[(index).s0] FIELD, (base)[(index).s1] FIELD, (base)[(index).s2] FIELD, \
-                    (base)[(index).s3] FIELD, (base)[(index).s4] FIELD, (base)[(index).s5] FIELD, \
-                    (base)[(index).s6] FIELD, (base)[(index).s7] FIELD);                          \
+#define KF_VGATHER_T(out, VT, T, base, index, FIELD)                            \
+  do {                                                                          \
+    (out) = (VT)((T)((base)[(index).s0] FIELD), (T)((base)[(index).s1] FIELD),  \
+                 (T)((base)[(index).s2] FIELD), (T)((base)[(index).s3] FIELD),  \
+                 (T)((base)[(index).s4] FIELD), (T)((base)[(index).s5] FIELD),  \
+                 (T)((base)[(index).s6] FIELD), (T)((base)[(index).s7] FIELD)); \
   } while (0)
 #else
 #error "vector forms take 8 or 16 lanes"
 #endif
+#define KF_VGATHER_FIELD(out, base, index, FIELD) \
+  KF_VGATHER_T(out, kf_vfloat, float, base, index, FIELD)
 #define KF_VGATHER(out, base, index) KF_VGATHER_FIELD(out, base, index, )
+#define KF_VGATHER_INT(out, base, index, FIELD) KF_VGATHER_T(out, kf_vint, int, base, index, FIELD)
 
 #endif /* KF_VECTOR_LANES_H */

@@ -223,6 +223,19 @@ KnobSpace make_raycast() {
        2,
        {"none", "end", "both"},
        "0 march to max depth; 1 end from the range image; 2 start and end from it"},
+      {"ray_vector",
+       "",
+       "",
+       {1, 8, 16},
+       1,
+       {},
+       "ours: rays of a row per work-item, marched in lock step as OpenCL vectors; 1 a ray "
+       "each"},
+  };
+  auto v = [](const KnobSet& k, const char* n) { return k.get(n); };
+  s.rules = {
+      {"R1", "ray_vector > 1 needs work-items for the pixels (use_wi = 1)",
+       [=](const KnobSet& k) { return v(k, "ray_vector") == 1 || v(k, "use_wi") == 1; }},
   };
   return s;
 }
