@@ -8,6 +8,10 @@
 #ifndef KF_RAYCAST_VECTOR_H
 #define KF_RAYCAST_VECTOR_H
 
+#ifndef __ENDIAN_LITTLE__
+#error "RayVector reads hash entries and voxels as little-endian words; this device is big-endian"
+#endif
+
 #define KF_VW KF_RAY_VECTOR
 #include "knobfusion/backend/opencl/kernels/vector_lanes.h"
 
@@ -35,14 +39,17 @@ KF_FN kf_vint kf_vfind_block(KF_HASH_SPACE const kf_hash_entry* entries, kf_map_
                         (KF_VAS_UINT(bz) * 83492791u)) &
                        params.bucket_mask;
     kf_vint slot = KF_VAS_INT(h);
+    /* An entry as 4 words {x | y << 16, z | pad << 16, offset, ptr}: 32-bit gathers (a CPU has
+     * no 16-bit gather; per-lane 16-bit loads cost twice as much). */
+    KF_HASH_SPACE const int* words = (KF_HASH_SPACE const int*)entries;
     for (int hops = 0; hops <= params.excess_size && any(need); ++hops) {
-      const kf_vint s = select((kf_vint)0, slot, need);
-      kf_vint ex, ey, ez, eptr, eoff;
-      KF_VGATHER_INT(ex, entries, s, .x);
-      KF_VGATHER_INT(ey, entries, s, .y);
-      KF_VGATHER_INT(ez, entries, s, .z);
-      KF_VGATHER_INT(eptr, entries, s, .ptr);
-      KF_VGATHER_INT(eoff, entries, s, .offset);
+      const kf_vint s = select((kf_vint)0, slot, need) * 4;
+      kf_vint xy, zp, eptr, eoff;
+      KF_VGATHER_INT(xy, words, s, );
+      KF_VGATHER_INT(zp, words, s + 1, );
+      KF_VGATHER_INT(eoff, words, s + 2, );
+      KF_VGATHER_INT(eptr, words, s + 3, );
+      const kf_vint ex = (xy << 16) >> 16, ey = xy >> 16, ez = (zp << 16) >> 16;
       const kf_vint match = need & (ex == bx) & (ey == by) & (ez == bz) & (eptr >= 0);
       ptr = select(ptr, eptr, match);
       need &= ~match & (eoff >= 1);
@@ -75,9 +82,10 @@ KF_FN kf_vfloat kf_vread_sdf_at(KF_HASH_SPACE const kf_hash_entry* entries,
   const kf_vint index = (vx - bx * KF_BLOCK_SIZE) + (vy - by * KF_BLOCK_SIZE) * KF_BLOCK_SIZE +
                         (vz - bz * KF_BLOCK_SIZE) * KF_BLOCK_SIZE * KF_BLOCK_SIZE;
   const kf_vint at = select((kf_vint)0, ptr * KF_BLOCK_VOXELS + index, *found);
+  /* The voxel as one word, sdf in its low 16 bits. */
   kf_vint raw;
-  KF_VGATHER_INT(raw, voxels, at, .sdf);
-  raw = select((kf_vint)KF_SDF_EMPTY, raw, *found);
+  KF_VGATHER_INT(raw, (KF_VOXEL_SPACE const int*)voxels, at, );
+  raw = select((kf_vint)KF_SDF_EMPTY, (raw << 16) >> 16, *found);
   return KF_VCONVERT_FLOAT(raw) * (1.0f / KF_SDF_SCALE);
 }
 
