@@ -31,7 +31,7 @@ std::vector<KnobPreset> make_presets() {
       make("cpu-fast", "fastest designs measured on a CPU OpenCL device (PoCL, docs/dse/)",
            "xyz_loop=loop,entryid_loop=wi,entryid_num_wi=64,hardcode_size=1,cache_voxels=0,"
            "xyz_loop_flat=1,xyz_unroll=1,depth_local=0,branch_pos=1,voxel_vector=16",
-           "interpolate=1,refine=1,index_cache=1,hardcode_size=0,use_wi=1,minmax=both",
+           "interpolate=1,refine=1,index_cache=1,hardcode_size=0,use_wi=1,minmax=both,ray_vector=8",
            "sdf_local=0,hardcode_size=1,depth_local=0,entryid_loop=wi,entryid_num_wi=64,xyz_loop="
            "loop,voxel_cache=0,xyz_flat=1,xyz_unroll=1,sdf_race=atomic,voxel_vector=16",
            "point_interpolation=1,normal_interpolation=1,nabla_unroll=1,hessian_unroll=1,branch=1,"
