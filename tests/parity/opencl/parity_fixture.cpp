@@ -86,6 +86,27 @@ void fuse_scene(MapBackend& backend, const ParityScene& scene) {
   }
 }
 
+FusionComparison fuse_on_both(const KnobSet& fusion, const ParityScene& scene) {
+  CpuMapBackend cpu(parity_map_config());
+  fuse_scene(cpu, scene);
+  OpenClMapKnobs knobs;
+  knobs.fusion = fusion;
+  OpenClMapBackend device(parity_map_config(), parity_device(), knobs, scene.K.width,
+                          scene.K.height);
+  fuse_scene(device, scene);
+  device.sync_to_host();
+  return {compare_voxels(cpu.map(), device.map()), cpu.map().allocated_blocks()};
+}
+
+std::vector<KnobSet> parsed_knob_sets(KernelKind kind, std::initializer_list<const char*> texts) {
+  std::vector<KnobSet> sets;
+  for (const char* text : texts) {
+    sets.push_back(KnobSet::parse(kind, text));
+    validate_knob_set(sets.back());
+  }
+  return sets;
+}
+
 VoxelDiff compare_voxels(const TsdfMap& a, const TsdfMap& b) {
   VoxelDiff d;
   d.same_blocks = a.allocated_slots() == b.allocated_slots();

@@ -4,7 +4,9 @@
 // device results with the CPU backend's.
 #include <gtest/gtest.h>
 
+#include <initializer_list>
 #include <memory>
+#include <vector>
 
 #include "analytic_depth.hpp"
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
@@ -51,6 +53,16 @@ struct VoxelDiff {
   bool same_blocks = true;
 };
 VoxelDiff compare_voxels(const TsdfMap& a, const TsdfMap& b);
+
+// The scene fused by the CPU backend and by the device under Depth Fusion knob set `fusion`.
+struct FusionComparison {
+  VoxelDiff diff;
+  int cpu_blocks = 0;  // allocated by the CPU backend
+};
+FusionComparison fuse_on_both(const KnobSet& fusion, const ParityScene& scene);
+
+// Knob sets written out by hand (our names, other knobs at their defaults), each validated.
+std::vector<KnobSet> parsed_knob_sets(KernelKind kind, std::initializer_list<const char*> texts);
 
 // Hit agreement and point distance between two point maps.
 struct PointDiff {

@@ -101,15 +101,11 @@ INSTANTIATE_TEST_SUITE_P(Sample, CombinedParity,
 // The vector voxel loop (voxel_vector), which the stratified sample reaches only a few times:
 // each block loop form, both widths, both projection-map updates.
 std::vector<KnobSet> voxel_vector_forms() {
-  std::vector<KnobSet> sets;
-  for (const char* text :
-       {"entryid_loop=wi,entryid_num_wi=64,xyz_loop=loop,xyz_flat=1,voxel_vector=16",
-        "entryid_loop=wg,xyz_loop=loop,xyz_flat=1,voxel_vector=8,sdf_race=race",
-        "entryid_loop=loop,xyz_loop=loop,xyz_flat=1,voxel_vector=16,xyz_unroll=2"}) {
-    sets.push_back(KnobSet::parse(KernelKind::kCombined, text));
-    validate_knob_set(sets.back());
-  }
-  return sets;
+  return test::parsed_knob_sets(
+      KernelKind::kCombined,
+      {"entryid_loop=wi,entryid_num_wi=64,xyz_loop=loop,xyz_flat=1,voxel_vector=16",
+       "entryid_loop=wg,xyz_loop=loop,xyz_flat=1,voxel_vector=8,sdf_race=race",
+       "entryid_loop=loop,xyz_loop=loop,xyz_flat=1,voxel_vector=16,xyz_unroll=2"});
 }
 
 INSTANTIATE_TEST_SUITE_P(VoxelVector, CombinedParity, ::testing::ValuesIn(voxel_vector_forms()),

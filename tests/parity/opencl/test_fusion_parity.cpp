@@ -12,50 +12,30 @@ class FusionParity : public ::testing::TestWithParam<KnobSet> {};
 TEST_P(FusionParity, VoxelsMatchTheCpuBackend) {
   KF_REQUIRE_OPENCL();
   for (const test::ParityScene* scene : test::parity_scenes()) {
-    CpuMapBackend cpu(test::parity_map_config());
-    test::fuse_scene(cpu, *scene);
-    OpenClMapKnobs knobs;
-    knobs.fusion = GetParam();
-    OpenClMapBackend device(test::parity_map_config(), test::parity_device(), knobs, scene->K.width,
-                            scene->K.height);
-    test::fuse_scene(device, *scene);
-    device.sync_to_host();
-    const test::VoxelDiff d = test::compare_voxels(cpu.map(), device.map());
-    EXPECT_TRUE(d.same_blocks) << scene->name;
-    EXPECT_LE(d.max_sdf, 1) << scene->name << ": " << d.voxels_differing << " voxels differ";
-    EXPECT_EQ(d.max_weight, 0) << scene->name;
-    EXPECT_GT(cpu.map().allocated_blocks(), 100) << scene->name;
+    const test::FusionComparison c = test::fuse_on_both(GetParam(), *scene);
+    EXPECT_TRUE(c.diff.same_blocks) << scene->name;
+    EXPECT_LE(c.diff.max_sdf, 1) << scene->name << ": " << c.diff.voxels_differing
+                                 << " voxels differ";
+    EXPECT_EQ(c.diff.max_weight, 0) << scene->name;
+    EXPECT_GT(c.cpu_blocks, 100) << scene->name;
   }
 }
 
 // VoxelVector rewrites the voxel loop with OpenCL vector types; each lane does the scalar
 // operations in order, so these forms must leave the very voxels the CPU backend leaves.
-class FusionVectorParity : public ::testing::TestWithParam<std::string> {};
+class FusionVectorParity : public ::testing::TestWithParam<KnobSet> {};
 
 TEST_P(FusionVectorParity, VoxelsEqualTheCpuBackendExactly) {
   KF_REQUIRE_OPENCL();
   for (const test::ParityScene* scene : test::parity_scenes()) {
-    CpuMapBackend cpu(test::parity_map_config());
-    test::fuse_scene(cpu, *scene);
-    OpenClMapKnobs knobs;
-    knobs.fusion = KnobSet::parse(KernelKind::kFusion, GetParam());
-    validate_knob_set(knobs.fusion);
-    OpenClMapBackend device(test::parity_map_config(), test::parity_device(), knobs, scene->K.width,
-                            scene->K.height);
-    test::fuse_scene(device, *scene);
-    device.sync_to_host();
-    const test::VoxelDiff d = test::compare_voxels(cpu.map(), device.map());
-    EXPECT_TRUE(d.same_blocks) << scene->name;
-    EXPECT_EQ(d.max_sdf, 0) << scene->name << ": " << d.voxels_differing << " voxels differ";
-    EXPECT_EQ(d.max_weight, 0) << scene->name;
+    const test::FusionComparison c = test::fuse_on_both(GetParam(), *scene);
+    EXPECT_TRUE(c.diff.same_blocks) << scene->name;
+    EXPECT_EQ(c.diff.max_sdf, 0) << scene->name << ": " << c.diff.voxels_differing
+                                 << " voxels differ";
+    EXPECT_EQ(c.diff.max_weight, 0) << scene->name;
+    EXPECT_GT(c.cpu_blocks, 100) << scene->name;
   }
 }
-
-INSTANTIATE_TEST_SUITE_P(
-    Forms, FusionVectorParity,
-    ::testing::Values("xyz_loop=loop,entryid_loop=wi,entryid_num_wi=64,voxel_vector=16",
-                      "xyz_loop=loop,entryid_loop=wg,voxel_vector=8",
-                      "xyz_loop=loop,entryid_loop=loop,voxel_vector=16,xyz_unroll=4"));
 
 std::string knob_name(const ::testing::TestParamInfo<KnobSet>& info) {
   return info.param.hash_hex();
@@ -63,6 +43,14 @@ std::string knob_name(const ::testing::TestParamInfo<KnobSet>& info) {
 
 INSTANTIATE_TEST_SUITE_P(Sample, FusionParity,
                          ::testing::ValuesIn(stratified_knob_sets(KernelKind::kFusion, 50, 1)),
+                         knob_name);
+
+INSTANTIATE_TEST_SUITE_P(Forms, FusionVectorParity,
+                         ::testing::ValuesIn(test::parsed_knob_sets(
+                             KernelKind::kFusion,
+                             {"xyz_loop=loop,entryid_loop=wi,entryid_num_wi=64,voxel_vector=16",
+                              "xyz_loop=loop,entryid_loop=wg,voxel_vector=8",
+                              "xyz_loop=loop,entryid_loop=loop,voxel_vector=16,xyz_unroll=4"})),
                          knob_name);
 
 }  // namespace

@@ -132,16 +132,12 @@ INSTANTIATE_TEST_SUITE_P(Sample, IcpParity,
 // both widths, nearest and bilinear lookups, the rotation-only branch, one work-item and
 // work-groups (a group's last step runs past the image's end).
 std::vector<KnobSet> pixel_vector_forms() {
-  std::vector<KnobSet> sets;
-  for (const char* text :
-       {"pixel_vector=16,use_wi=1,wg_size=32,point_interpolation=1,normal_interpolation=1",
-        "pixel_vector=8,use_wi=1,wg_size=64,point_interpolation=0,normal_interpolation=0,branch=1",
-        "pixel_vector=16,use_wi=0,point_interpolation=1,normal_interpolation=0,hessian_unroll=0,"
-        "nabla_sumtype=loop,hessian_sumtype=loop"}) {
-    sets.push_back(KnobSet::parse(KernelKind::kIcp, text));
-    validate_knob_set(sets.back());
-  }
-  return sets;
+  return test::parsed_knob_sets(
+      KernelKind::kIcp,
+      {"pixel_vector=16,use_wi=1,wg_size=32,point_interpolation=1,normal_interpolation=1",
+       "pixel_vector=8,use_wi=1,wg_size=64,point_interpolation=0,normal_interpolation=0,branch=1",
+       "pixel_vector=16,use_wi=0,point_interpolation=1,normal_interpolation=0,hessian_unroll=0,"
+       "nabla_sumtype=loop,hessian_sumtype=loop"});
 }
 
 INSTANTIATE_TEST_SUITE_P(PixelVector, IcpParity, ::testing::ValuesIn(pixel_vector_forms()),
