@@ -78,24 +78,47 @@ std::vector<const ParityScene*> parity_scenes() {
   return out;
 }
 
-void fuse_scene(MapBackend& backend, const ParityScene& scene) {
+void fuse_scene(MapBackend& backend, const ParityScene& scene, const ColorImage* color) {
   for (const ParityFrame& f : scene.frames) {
-    const MapFrame frame{&f.depth, nullptr, scene.K, f.T_W_C};
+    const MapFrame frame{&f.depth, color, scene.K, f.T_W_C};
     backend.allocate(frame);
     backend.integrate(frame);
   }
 }
 
-FusionComparison fuse_on_both(const KnobSet& fusion, const ParityScene& scene) {
-  CpuMapBackend cpu(parity_map_config());
-  fuse_scene(cpu, scene);
+ColorImage parity_color(const PinholeIntrinsics& K) {
+  ColorImage image(K.width, K.height);
+  for (int y = 0; y < K.height; ++y)
+    for (int x = 0; x < K.width; ++x)
+      image.at(x, y) = Rgb8{static_cast<std::uint8_t>(7 * x), static_cast<std::uint8_t>(5 * y),
+                            static_cast<std::uint8_t>(x + y)};
+  return image;
+}
+
+FusionComparison fuse_on_both(const KnobSet& fusion, const ParityScene& scene, bool with_color) {
+  MapConfig config = parity_map_config();
+  config.with_color = with_color;
+  const ColorImage color = parity_color(scene.K);
+  CpuMapBackend cpu(config);
+  fuse_scene(cpu, scene, with_color ? &color : nullptr);
   OpenClMapKnobs knobs;
   knobs.fusion = fusion;
-  OpenClMapBackend device(parity_map_config(), parity_device(), knobs, scene.K.width,
-                          scene.K.height);
-  fuse_scene(device, scene);
+  OpenClMapBackend device(config, parity_device(), knobs, scene.K.width, scene.K.height);
+  fuse_scene(device, scene, with_color ? &color : nullptr);
   device.sync_to_host();
-  return {compare_voxels(cpu.map(), device.map()), cpu.map().allocated_blocks()};
+  FusionComparison out{compare_voxels(cpu.map(), device.map()), cpu.map().allocated_blocks()};
+  if (with_color && out.diff.same_blocks) {
+    out.colours_differing = 0;
+    const std::size_t n = static_cast<std::size_t>(cpu.map().allocated_blocks()) * KF_BLOCK_VOXELS;
+    const kf_voxel_rgb* a = cpu.map().colors();
+    const kf_voxel_rgb* b = device.map().colors();
+    for (std::size_t i = 0; i < n; ++i) {
+      out.coloured_voxels += a[i].w > 0;
+      out.colours_differing +=
+          a[i].r != b[i].r || a[i].g != b[i].g || a[i].b != b[i].b || a[i].w != b[i].w;
+    }
+  }
+  return out;
 }
 
 std::vector<KnobSet> parsed_knob_sets(KernelKind kind, std::initializer_list<const char*> texts) {

@@ -41,8 +41,12 @@ const ParityScene* tum_scene();        // fr1/xyz frames, or null without the da
 // The scenes to test on: the synthetic one, and fr1/xyz when present.
 std::vector<const ParityScene*> parity_scenes();
 
-// Feeds the scene's frames through backend (allocate + integrate each).
-void fuse_scene(MapBackend& backend, const ParityScene& scene);
+// Feeds the scene's frames through backend (allocate + integrate each), with `color` as every
+// frame's colour image when given.
+void fuse_scene(MapBackend& backend, const ParityScene& scene, const ColorImage* color = nullptr);
+
+// A fixed colour pattern of the scene's image size (for colour fusion).
+ColorImage parity_color(const PinholeIntrinsics& K);
 
 // Largest |difference| of sdf (fixed-point units) and weight over the allocated blocks, and
 // whether both maps allocated the same blocks.
@@ -57,9 +61,12 @@ VoxelDiff compare_voxels(const TsdfMap& a, const TsdfMap& b);
 // The scene fused by the CPU backend and by the device under Depth Fusion knob set `fusion`.
 struct FusionComparison {
   VoxelDiff diff;
-  int cpu_blocks = 0;  // allocated by the CPU backend
+  int cpu_blocks = 0;           // allocated by the CPU backend
+  long colours_differing = -1;  // voxels whose colour differs (-1: colour not fused)
+  long coloured_voxels = 0;     // voxels with a colour weight, on the CPU backend
 };
-FusionComparison fuse_on_both(const KnobSet& fusion, const ParityScene& scene);
+FusionComparison fuse_on_both(const KnobSet& fusion, const ParityScene& scene,
+                              bool with_color = false);
 
 // Knob sets written out by hand (our names, other knobs at their defaults), each validated.
 std::vector<KnobSet> parsed_knob_sets(KernelKind kind, std::initializer_list<const char*> texts);

@@ -37,6 +37,22 @@ TEST_P(FusionVectorParity, VoxelsEqualTheCpuBackendExactly) {
   }
 }
 
+// Colour fusion (kf_color_update per updated voxel near the surface) in the scalar loop and in
+// the vector loop's per-lane extras: the CPU backend's colours exactly.
+TEST(FusionColourParity, ScalarAndVectorFormsMatchTheCpuBackend) {
+  KF_REQUIRE_OPENCL();
+  for (const KnobSet& knobs : test::parsed_knob_sets(
+           KernelKind::kFusion, {"", "xyz_loop=loop,entryid_loop=wi,voxel_vector=16"}))
+    for (const test::ParityScene* scene : test::parity_scenes()) {
+      const test::FusionComparison c = test::fuse_on_both(knobs, *scene, true);
+      const std::string where = scene->name + " " + knobs.to_string();
+      ASSERT_TRUE(c.diff.same_blocks) << where;
+      EXPECT_LE(c.diff.max_sdf, 1) << where;
+      EXPECT_GT(c.coloured_voxels, 1000) << where;
+      EXPECT_EQ(c.colours_differing, 0) << where << " of " << c.coloured_voxels;
+    }
+}
+
 std::string knob_name(const ::testing::TestParamInfo<KnobSet>& info) {
   return info.param.hash_hex();
 }

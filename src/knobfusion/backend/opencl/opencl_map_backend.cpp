@@ -294,8 +294,9 @@ void OpenClMapBackend::raycast(const PinholeIntrinsics& K, const Pose& T_W_C,
       const int per_item = knobs_.raycast.get("ray_vector");
       run(k, cl::NDRange(round_up((width_ + per_item - 1) / per_item, 8), round_up(height_, 8)),
           cl::NDRange(8, 8), "raycast");
-    } else
+    } else {
       run(k, cl::NDRange(1), cl::NDRange(1), "raycast");
+    }
     out.K = K;
     out.T_W_C = T_W_C;
     download_maps(out);
