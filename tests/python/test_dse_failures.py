@@ -10,7 +10,7 @@ from knobfusion_py.dse.space import load_space
 from knobfusion_py.results_io import load_results
 
 RAYCAST = "raycast:interpolate=1,refine=0,index_cache=1,hash_clcache=0,voxel_clcache=0," \
-          "hardcode_size=0,use_wi=1,minmax=both"
+          "hardcode_size=0,use_wi=1,minmax=both,ray_vector=1"
 
 
 def rows(db):
