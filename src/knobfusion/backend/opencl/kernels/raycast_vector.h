@@ -108,41 +108,12 @@ KF_FN kf_vfloat kf_vread_interpolated(KF_HASH_SPACE const kf_hash_entry* entries
   const kf_vfloat fx = floor(px), fy = floor(py), fz = floor(pz);
   const kf_vint x0 = KF_VCONVERT_INT(fx), y0 = KF_VCONVERT_INT(fy), z0 = KF_VCONVERT_INT(fz);
   const kf_vfloat ax = px - fx, ay = py - fy, az = pz - fz;
-  /* Lanes whose 2x2x2 corners all lie in one block (local coordinates < 7 on every axis) look
-   * that block up once and gather the 8 voxels at fixed offsets; the others read corner by
-   * corner. The same voxels either way. */
-  const kf_vint bx = kf_vblock_of(x0), by = kf_vblock_of(y0), bz = kf_vblock_of(z0);
-  const kf_vint lx = x0 - bx * KF_BLOCK_SIZE, ly = y0 - by * KF_BLOCK_SIZE,
-                lz = z0 - bz * KF_BLOCK_SIZE;
-  const kf_vint inner =
-      need & (lx < KF_BLOCK_SIZE - 1) & (ly < KF_BLOCK_SIZE - 1) & (lz < KF_BLOCK_SIZE - 1);
-  const kf_vint outer = need & ~inner;
-  const float empty = (float)KF_SDF_EMPTY * (1.0f / KF_SDF_SCALE);
   kf_vfloat s[8];
-  for (int i = 0; i < 8; ++i) s[i] = (kf_vfloat)empty;
-  if (any(inner)) {
-    const kf_vint ptr = kf_vfind_block(entries, params, bx, by, bz, inner, cache);
-    const kf_vint found = inner & (ptr >= 0);
-    const kf_vint base =
-        select((kf_vint)0,
-               ptr * KF_BLOCK_VOXELS + lx + ly * KF_BLOCK_SIZE + lz * KF_BLOCK_SIZE * KF_BLOCK_SIZE,
-               found);
-    for (int i = 0; i < 8; ++i) {
-      const int offset =
-          (i & 1) + ((i >> 1) & 1) * KF_BLOCK_SIZE + ((i >> 2) & 1) * KF_BLOCK_SIZE * KF_BLOCK_SIZE;
-      kf_vint raw;
-      KF_VGATHER_INT(raw, (KF_VOXEL_SPACE const int*)voxels, base + offset, );
-      s[i] = select(s[i], KF_VCONVERT_FLOAT((raw << 16) >> 16) * (1.0f / KF_SDF_SCALE), found);
-    }
+  for (int i = 0; i < 8; ++i) {
+    kf_vint f;
+    s[i] = kf_vread_sdf_at(entries, voxels, params, x0 + (i & 1), y0 + ((i >> 1) & 1),
+                           z0 + ((i >> 2) & 1), need, cache, &f);
   }
-  if (any(outer))
-    for (int i = 0; i < 8; ++i) {
-      kf_vint f;
-      s[i] = select(s[i],
-                    kf_vread_sdf_at(entries, voxels, params, x0 + (i & 1), y0 + ((i >> 1) & 1),
-                                    z0 + ((i >> 2) & 1), outer, cache, &f),
-                    outer);
-    }
   const kf_vfloat x00 = s[0] + ax * (s[1] - s[0]), x10 = s[2] + ax * (s[3] - s[2]);
   const kf_vfloat x01 = s[4] + ax * (s[5] - s[4]), x11 = s[6] + ax * (s[7] - s[6]);
   const kf_vfloat y0v = x00 + ay * (x10 - x00), y1v = x01 + ay * (x11 - x01);
