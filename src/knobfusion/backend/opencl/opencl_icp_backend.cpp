@@ -21,12 +21,9 @@ OpenClIcpBackend::OpenClIcpBackend(std::shared_ptr<ClDevice> device, KnobSet kno
   if (const auto objection = device_objection(knobs_, device_->limits(), width, height))
     throw Error(
         fmt::format("knob set {} cannot run on this device: {}", knobs_.to_string(), *objection));
-  if (knobs_.get("use_wi")) {
-    // Enough groups to fill the device a few times over (four per compute unit, at most 256);
-    // each writes one partial. A level gets fewer when it has fewer pixels (groups_for).
-    groups_ = std::clamp<std::size_t>(4 * std::size_t{device_->info().compute_units}, 1, 256);
-    groups_ = groups_for(static_cast<std::size_t>(width) * height);
-  }
+  // Enough groups to fill the device a few times over (four per compute unit, at most 256);
+  // each writes one partial. A level gets fewer when it has fewer pixels (groups_for).
+  max_groups_ = std::clamp<std::size_t>(4 * std::size_t{device_->info().compute_units}, 1, 256);
   try {
     cl::Context& ctx = device_->context();
     const std::size_t pixels = static_cast<std::size_t>(width) * height;
@@ -34,7 +31,7 @@ OpenClIcpBackend::OpenClIcpBackend(std::shared_ptr<ClDevice> device, KnobSet kno
     depth_normals_ = cl::Buffer(ctx, CL_MEM_READ_ONLY, sizeof(cl_float4) * pixels);
     model_points_ = cl::Buffer(ctx, CL_MEM_READ_ONLY, sizeof(cl_float4) * pixels);
     model_normals_ = cl::Buffer(ctx, CL_MEM_READ_ONLY, sizeof(cl_float4) * pixels);
-    partials_ = cl::Buffer(ctx, CL_MEM_WRITE_ONLY, sizeof(float) * kTerms * groups_);
+    partials_ = cl::Buffer(ctx, CL_MEM_WRITE_ONLY, sizeof(float) * kTerms * groups_for(pixels));
   } catch (const cl::Error& e) {
     throw_cl_error(e, "allocating the ICP buffers");
   }
@@ -81,7 +78,7 @@ std::size_t OpenClIcpBackend::groups_for(std::size_t pixels) const {
   // A work-item takes pixel_vector pixels a step.
   const std::size_t per_group = static_cast<std::size_t>(knobs_.get("wg_size")) *
                                 static_cast<std::size_t>(knobs_.get("pixel_vector"));
-  return std::max<std::size_t>(1, std::min(groups_, (pixels + per_group - 1) / per_group));
+  return std::max<std::size_t>(1, std::min(max_groups_, (pixels + per_group - 1) / per_group));
 }
 
 NormalEquations OpenClIcpBackend::compute(const IcpLevelData& level, const Pose& T_W_C,

@@ -32,7 +32,7 @@ class OpenClIcpBackend final : public IcpBackend {
   KnobSet knobs_;
   int width_, height_;
   cl::Buffer depth_, depth_normals_, model_points_, model_normals_, partials_;
-  std::size_t groups_ = 1;  // the most a level gets
+  std::size_t max_groups_ = 1;  // the most a level gets (groups_for)
   std::uint64_t uploaded_version_ = 0;
   const BuiltProgram* program_ = nullptr;
   cl::Kernel kernel_;

@@ -28,6 +28,14 @@
 #define KF_BLOCK_SPACE KF_CACHE_SPACE
 #endif
 
+/* kf_color_update of voxel `index` of the colour array from pixel `pixel` of the frame. */
+KF_FN void fuse_voxel_color(__global kf_voxel_rgb* colors, int index, __global const uchar* color,
+                            int pixel, float eta, kf_map_params params) {
+  colors[index] =
+      kf_color_update(colors[index], eta, params.mu_m, (float)color[3 * pixel],
+                      (float)color[3 * pixel + 1], (float)color[3 * pixel + 2], params.max_weight);
+}
+
 /* One voxel (local index i) of the block at voxel origin (vx0, vy0, vz0): reads from `in`,
  * writes the result to `out` (the same array unless CacheVoxels = 2). */
 KF_FN void fuse_voxel(KF_BLOCK_SPACE kf_voxel* in, KF_BLOCK_SPACE kf_voxel* out, int i, int vx0,
@@ -54,9 +62,7 @@ KF_FN void fuse_voxel(KF_BLOCK_SPACE kf_voxel* in, KF_BLOCK_SPACE kf_voxel* out,
   out[i] = kf_tsdf_update(v, eta, params.mu_m, params.max_weight);
   KF_AFTER_UPDATE(keys, pixel, eta, out[i].sdf, slot, i);
 #if KF_WITH_COLOR
-  colors[color_base + i] =
-      kf_color_update(colors[color_base + i], eta, params.mu_m, (float)color[3 * pixel],
-                      (float)color[3 * pixel + 1], (float)color[3 * pixel + 2], params.max_weight);
+  fuse_voxel_color(colors, color_base + i, color, pixel, eta, params);
 #endif
 }
 

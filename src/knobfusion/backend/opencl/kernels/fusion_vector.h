@@ -29,13 +29,11 @@ KF_FN void fuse_voxels_vector(KF_BLOCK_SPACE kf_voxel* block, int i0, int vx0, i
   const kf_vint i = i0 + KF_VLANES;
   const float voxel_m = params.voxel_size_m;
   /* kf_observe_voxel: p_W = (float)(v0 + xyz) * voxel, then kf_pose_apply row by row. */
-  const kf_vfloat px = KF_VCONVERT_FLOAT(vx0 + (i & 7)) * voxel_m;
-  const kf_vfloat py = KF_VCONVERT_FLOAT(vy0 + ((i >> 3) & 7)) * voxel_m;
-  const kf_vfloat pz = KF_VCONVERT_FLOAT(vz0 + (i >> 6)) * voxel_m;
-  const float* m = T_C_W.m;
-  const kf_vfloat cx = ((m[0] * px + m[1] * py) + m[2] * pz) + m[3];
-  const kf_vfloat cy = ((m[4] * px + m[5] * py) + m[6] * pz) + m[7];
-  const kf_vfloat cz = ((m[8] * px + m[9] * py) + m[10] * pz) + m[11];
+  const kf_vfloat3 p_C =
+      kf_vpose_apply(T_C_W, kf_v3(KF_VCONVERT_FLOAT(vx0 + (i & 7)) * voxel_m,
+                                  KF_VCONVERT_FLOAT(vy0 + ((i >> 3) & 7)) * voxel_m,
+                                  KF_VCONVERT_FLOAT(vz0 + (i >> 6)) * voxel_m));
+  const kf_vfloat cx = p_C.x, cy = p_C.y, cz = p_C.z;
   /* kf_voxel_pixel (kf_project, kf_pixel_inside) without a branch: the conversions see 0
    * where the voxel falls outside the image. */
   const kf_vfloat inv_z = 1.0f / cz;
@@ -82,10 +80,7 @@ KF_FN void fuse_voxels_vector(KF_BLOCK_SPACE kf_voxel* block, int i0, int vx0, i
       if (!near_l[l]) continue;
       KF_AFTER_UPDATE(keys, pixel_l[l], eta_l[l], (short)sdf_l[l], slot, i0 + l);
 #if KF_WITH_COLOR
-      const int p = pixel_l[l];
-      colors[color_base + i0 + l] =
-          kf_color_update(colors[color_base + i0 + l], eta_l[l], params.mu_m, (float)color[3 * p],
-                          (float)color[3 * p + 1], (float)color[3 * p + 2], params.max_weight);
+      fuse_voxel_color(colors, color_base + i0 + l, color, pixel_l[l], eta_l[l], params);
 #endif
     }
   }

@@ -19,6 +19,10 @@
 #define KF_H 0
 #define KF_G 21
 
+/* The first of the 6 DoF whose terms are computed: Branch skips translation (0-2) in
+ * rotation-only passes. */
+#define KF_FIRST_TERM(rotation_only) ((KF_BRANCH && (rotation_only)) ? 3 : 0)
+
 /* Index of H(i, j), j <= i, in the row-by-row lower triangle. */
 #define KF_HIDX(i, j) ((i) * ((i) + 1) / 2 + (j))
 
@@ -45,11 +49,7 @@ KF_FN int pixel_terms(int x, int y, __global const float* depth,
   if (!kf_icp_point_term(p_C, n_C, T_W_C, T_V_W, K_V, model_points, model_normals, params, J, &r))
     return 0;
   const float w = kf_huber_weight(r, huber_delta);
-#if KF_BRANCH
-  const int first = rotation_only ? 3 : 0;
-#else
-  const int first = 0;
-#endif
+  const int first = KF_FIRST_TERM(rotation_only);
 #if KF_HESSIAN_UNROLL
   KF_UNROLL(6)
 #else

@@ -11,29 +11,6 @@
 #define KF_VW KF_PIXEL_VECTOR
 #include "knobfusion/backend/opencl/kernels/vector_lanes.h"
 
-typedef struct {
-  kf_vfloat x, y, z;
-} kf_vfloat3;
-
-KF_FN kf_vfloat3 kf_v3(kf_vfloat x, kf_vfloat y, kf_vfloat z) {
-  kf_vfloat3 out;
-  out.x = x;
-  out.y = y;
-  out.z = z;
-  return out;
-}
-
-/* kf_pose_apply lane by lane: ((m0 x + m1 y) + m2 z) + m3 per row. */
-KF_FN kf_vfloat3 kf_vpose_apply(kf_pose T, kf_vfloat3 p) {
-  return kf_v3(T.m[0] * p.x + T.m[1] * p.y + T.m[2] * p.z + T.m[3],
-               T.m[4] * p.x + T.m[5] * p.y + T.m[6] * p.z + T.m[7],
-               T.m[8] * p.x + T.m[9] * p.y + T.m[10] * p.z + T.m[11]);
-}
-
-KF_FN kf_vfloat kf_vdot3(kf_vfloat3 a, kf_vfloat3 b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-
 /* kf_sample_bilinear (interpolate) or kf_sample_nearest at (u, v) for the lanes in `ok`
  * (others read pixel 0 and are not valid); returns the lanes with a valid sample. */
 KF_FN kf_vint kf_vsample(__global const kf_float4* map, int width, kf_vfloat u, kf_vfloat v,
@@ -79,14 +56,18 @@ KF_FN kf_vint kf_vsample(__global const kf_float4* map, int width, kf_vfloat u, 
   return ok & ~(w <= 0.0f);
 }
 
+/* kf_huber_weight lane by lane. */
+KF_FN kf_vfloat kf_vhuber_weight(kf_vfloat r, float delta) {
+  if (delta <= 0.0f) return (kf_vfloat)1.0f;
+  const kf_vfloat a = fabs(r);
+  return select(delta / a, (kf_vfloat)1.0f, a <= delta);
+}
+
 /* kf_icp_point_weight lane by lane (the settings are the same for every lane). */
 KF_FN kf_vfloat kf_vpoint_weight(kf_icp_params params, kf_vfloat r, kf_vfloat depth_m) {
   kf_vfloat w = (kf_vfloat)1.0f;
   const float c = params.robust_scale_m;
-  if (params.robust_kernel == KF_ICP_ROBUST_HUBER && c > 0.0f) {
-    const kf_vfloat a = fabs(r);
-    w = select(c / a, (kf_vfloat)1.0f, a <= c);
-  }
+  if (params.robust_kernel == KF_ICP_ROBUST_HUBER) w = kf_vhuber_weight(r, c);
   if (params.robust_kernel == KF_ICP_ROBUST_TUKEY && c > 0.0f) {
     const kf_vfloat t = r / c;
     const kf_vfloat s = 1.0f - t * t;
@@ -99,10 +80,10 @@ KF_FN kf_vfloat kf_vpoint_weight(kf_icp_params params, kf_vfloat r, kf_vfloat de
     w *= d * d;
   }
   if (params.noise_ref_depth_m > 0.0f) {
-    const float dr = params.noise_ref_depth_m - 0.4f;
-    const float sigma_ref = 0.0012f + 0.0019f * dr * dr;
+    /* kf_kinect_axial_sigma of the reference, then lane by lane */
     const kf_vfloat dz = depth_m - 0.4f;
-    const kf_vfloat ratio = sigma_ref / (0.0012f + 0.0019f * dz * dz);
+    const kf_vfloat ratio =
+        kf_kinect_axial_sigma(params.noise_ref_depth_m) / (0.0012f + 0.0019f * dz * dz);
     w *= fmin(ratio * ratio, 1.0f);
   }
   return w;
@@ -182,17 +163,9 @@ KF_FN void pixel_terms_vector(int p0, int n, __global const float* depth,
   r = select(r, r * s, scaled);
   /* pixel_terms: the kernel's Huber weight, then the 30 terms; a rejected lane adds zero (a
    * select, not a zero weight: its values may be anything). */
-  const kf_vfloat a = fabs(r);
-  const kf_vfloat w = huber_delta <= 0.0f
-                          ? (kf_vfloat)1.0f
-                          : select(huber_delta / a, (kf_vfloat)1.0f, a <= huber_delta);
+  const kf_vfloat w = kf_vhuber_weight(r, huber_delta);
 #define KF_VADD(k, term) sums[(k)] += select((kf_vfloat)0.0f, (term), ok)
-#if KF_BRANCH
-  const int first = rotation_only ? 3 : 0;
-#else
-  const int first = 0;
-  (void)rotation_only;
-#endif
+  const int first = KF_FIRST_TERM(rotation_only);
 #if KF_HESSIAN_UNROLL
   KF_UNROLL(6)
 #else

@@ -120,26 +120,20 @@ KF_FN kf_vfloat kf_vread_interpolated(KF_HASH_SPACE const kf_hash_entry* entries
   return y0v + az * (y1v - y0v);
 }
 
-/* kf_block_exit_distance */
-KF_FN kf_vfloat kf_vblock_exit(kf_vfloat px, kf_vfloat py, kf_vfloat pz, kf_vfloat dx, kf_vfloat dy,
-                               kf_vfloat dz) {
+/* One axis of kf_block_exit_distance: t, or the distance to the next face on that axis when
+ * the ray moves along it, if nearer. */
+KF_FN kf_vfloat kf_vexit_axis(kf_vfloat t, kf_vfloat p, kf_vfloat d) {
   const float bs = (float)KF_BLOCK_SIZE;
+  const kf_vfloat ahead = select((kf_vfloat)0.0f, (kf_vfloat)1.0f, d > 0.0f);
+  return select(t, fmin(t, ((floor(p / bs) + ahead) * bs - p) / d), d != 0.0f);
+}
+
+/* kf_block_exit_distance */
+KF_FN kf_vfloat kf_vblock_exit(kf_vfloat3 p, kf_vfloat3 dir) {
   kf_vfloat t = (kf_vfloat)1e30f;
-  t = select(
-      t,
-      fmin(t,
-           ((floor(px / bs) + select((kf_vfloat)0.0f, (kf_vfloat)1.0f, dx > 0.0f)) * bs - px) / dx),
-      dx != 0.0f);
-  t = select(
-      t,
-      fmin(t,
-           ((floor(py / bs) + select((kf_vfloat)0.0f, (kf_vfloat)1.0f, dy > 0.0f)) * bs - py) / dy),
-      dy != 0.0f);
-  t = select(
-      t,
-      fmin(t,
-           ((floor(pz / bs) + select((kf_vfloat)0.0f, (kf_vfloat)1.0f, dz > 0.0f)) * bs - pz) / dz),
-      dz != 0.0f);
+  t = kf_vexit_axis(t, p.x, dir.x);
+  t = kf_vexit_axis(t, p.y, dir.y);
+  t = kf_vexit_axis(t, p.z, dir.z);
   return fmax(t, 0.0f) + 0.01f;
 }
 
@@ -162,26 +156,24 @@ KF_FN void cast_pixels_vector(int x0, int y, KF_HASH_SPACE const kf_hash_entry* 
   const kf_vfloat z_end = KF_MINMAX >= 1 ? hi : (kf_vfloat)max_depth_m;
   /* kf_cast_ray: the ray in voxel units */
   const float inv_voxel = 1.0f / params.voxel_size_m;
-  const float* m = T_W_C.m;
   const kf_vfloat u = KF_VCONVERT_FLOAT(xc), v = (kf_vfloat)((float)y);
+  /* kf_backproject at z_start and z_end, to the world, to voxel units */
   const kf_vfloat bx_ = (u - K.cx) / K.fx, by_ = (v - K.cy) / K.fy;
-  const kf_vfloat sx = bx_ * z_start, sy = by_ * z_start, sz = z_start;
-  const kf_vfloat ex = bx_ * z_end, ey = by_ * z_end, ez = z_end;
-  const kf_vfloat start_x = (m[0] * sx + m[1] * sy + m[2] * sz + m[3]) * inv_voxel;
-  const kf_vfloat start_y = (m[4] * sx + m[5] * sy + m[6] * sz + m[7]) * inv_voxel;
-  const kf_vfloat start_z = (m[8] * sx + m[9] * sy + m[10] * sz + m[11]) * inv_voxel;
-  const kf_vfloat diff_x = (m[0] * ex + m[1] * ey + m[2] * ez + m[3]) * inv_voxel - start_x;
-  const kf_vfloat diff_y = (m[4] * ex + m[5] * ey + m[6] * ez + m[7]) * inv_voxel - start_y;
-  const kf_vfloat diff_z = (m[8] * ex + m[9] * ey + m[10] * ez + m[11]) * inv_voxel - start_z;
-  const kf_vfloat length = sqrt(diff_x * diff_x + diff_y * diff_y + diff_z * diff_z);
+  const kf_vfloat3 s_W = kf_vpose_apply(T_W_C, kf_v3(bx_ * z_start, by_ * z_start, z_start));
+  const kf_vfloat3 e_W = kf_vpose_apply(T_W_C, kf_v3(bx_ * z_end, by_ * z_end, z_end));
+  const kf_vfloat3 start = kf_v3(s_W.x * inv_voxel, s_W.y * inv_voxel, s_W.z * inv_voxel);
+  const kf_vfloat3 diff =
+      kf_v3(e_W.x * inv_voxel - start.x, e_W.y * inv_voxel - start.y, e_W.z * inv_voxel - start.z);
+  const kf_vfloat length = sqrt(kf_vdot3(diff, diff));
   active &= length > 0.0f;
   const kf_vfloat inv_length = 1.0f / length;
-  const kf_vfloat dx = diff_x * inv_length, dy = diff_y * inv_length, dz = diff_z * inv_length;
+  const kf_vfloat3 dir = kf_v3(diff.x * inv_length, diff.y * inv_length, diff.z * inv_length);
+  const kf_vfloat dx = dir.x, dy = dir.y, dz = dir.z;
   const float mu_voxels = params.mu_m * inv_voxel;
   kf_vblock_cache cache;
   cache.bx = cache.by = cache.bz = (kf_vint)0x7fffffff;
   cache.ptr = (kf_vint)(-1);
-  kf_vfloat px = start_x, py = start_y, pz = start_z;
+  kf_vfloat px = start.x, py = start.y, pz = start.z;
   kf_vfloat t = 0.0f, sdf = 1.0f;
   kf_vint seen_positive = 0, hit = 0;
   active &= t < length;
@@ -203,7 +195,7 @@ KF_FN void cast_pixels_vector(int x0, int y, KF_HASH_SPACE const kf_hash_entry* 
     const kf_vint stepping = active & ~hits;
     const kf_vfloat step =
         select(fmax(s * mu_voxels, 1.0f),
-               kf_vblock_exit(px + 0.5f, py + 0.5f, pz + 0.5f, dx, dy, dz), ~found);
+               kf_vblock_exit(kf_v3(px + 0.5f, py + 0.5f, pz + 0.5f), dir), ~found);
     px = select(px, px + dx * step, stepping);
     py = select(py, py + dy * step, stepping);
     pz = select(pz, pz + dz * step, stepping);

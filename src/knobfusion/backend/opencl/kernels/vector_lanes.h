@@ -49,4 +49,28 @@ typedef KF_VTYPE(uint, KF_VW) kf_vuint;
 #define KF_VGATHER(out, base, index) KF_VGATHER_FIELD(out, base, index, )
 #define KF_VGATHER_INT(out, base, index, FIELD) KF_VGATHER_T(out, kf_vint, int, base, index, FIELD)
 
+/* Three lane vectors as one point, and kf_pose_apply / kf_dot3 lane by lane (the same
+ * operations in the same order: ((m0 x + m1 y) + m2 z) + m3 per row). */
+typedef struct {
+  kf_vfloat x, y, z;
+} kf_vfloat3;
+
+KF_FN kf_vfloat3 kf_v3(kf_vfloat x, kf_vfloat y, kf_vfloat z) {
+  kf_vfloat3 out;
+  out.x = x;
+  out.y = y;
+  out.z = z;
+  return out;
+}
+
+KF_FN kf_vfloat3 kf_vpose_apply(kf_pose T, kf_vfloat3 p) {
+  return kf_v3(T.m[0] * p.x + T.m[1] * p.y + T.m[2] * p.z + T.m[3],
+               T.m[4] * p.x + T.m[5] * p.y + T.m[6] * p.z + T.m[7],
+               T.m[8] * p.x + T.m[9] * p.y + T.m[10] * p.z + T.m[11]);
+}
+
+KF_FN kf_vfloat kf_vdot3(kf_vfloat3 a, kf_vfloat3 b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
 #endif /* KF_VECTOR_LANES_H */
