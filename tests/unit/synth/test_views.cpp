@@ -34,8 +34,12 @@ double icp_condition(const PinholeIntrinsics& K, const RenderedFrame& frame) {
   for (const auto& p : points) scale += (p - centroid).norm() / points.size();
   Matrix6d C = Matrix6d::Zero();
   for (std::size_t i = 0; i < points.size(); ++i) {
+    // Named, not a temporary inside the comma initialiser: GCC 12 with AVX2 reports a false
+    // -Warray-bounds on the temporary cross product there.
+    const Vector3d moment = ((points[i] - centroid) / scale).cross(normals[i]);
     Eigen::Matrix<double, 6, 1> row;
-    row << ((points[i] - centroid) / scale).cross(normals[i]), normals[i];
+    row.head<3>() = moment;
+    row.tail<3>() = normals[i];
     C += row * row.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<Matrix6d> eigen(C / points.size());
