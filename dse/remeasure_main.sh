@@ -6,6 +6,8 @@
 # cpu-fast preset. Resumable like any study.
 # KF_REMEASURE=combined measures only the Combined designs of dse/remeasure_combined.txt (with
 # their --combined CPU baselines) into docs/dse/remeasure_combined.{csv,_compare.md}.
+# KF_REMEASURE_DESIGNS=file takes the designs from that file instead of dse/remeasure_$name.txt
+# (the same list measured on another machine, under another name).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kf=${KF_BINARY:-build/knobfusion}
@@ -15,7 +17,7 @@ db=out/dse/remeasure$suffix.sqlite
 study=pocl-remeasure-$name
 out=docs/dse/remeasure$suffix
 mkdir -p out/dse docs/dse
-"$kf" dse run --db "$db" --study "$study" --method list --designs "dse/remeasure_$name.txt" \
+"$kf" dse run --db "$db" --study "$study" --method list --designs "${KF_REMEASURE_DESIGNS:-dse/remeasure_$name.txt}" \
   --space dse/spaces/depth_fusion_cpu.json --space dse/spaces/raycasting_cpu.json \
   --space dse/spaces/combined_cpu.json --space dse/spaces/icp_cpu.json \
   --space dse/spaces/baseline_cpu.json --space dse/spaces/baseline_cpu_combined.json \

@@ -1,5 +1,6 @@
 #include "parity_fixture.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 
 #include "knobfusion/core/error.hpp"
@@ -128,6 +129,30 @@ std::vector<KnobSet> parsed_knob_sets(KernelKind kind, std::initializer_list<con
     validate_knob_set(sets.back());
   }
   return sets;
+}
+
+bool parity_device_refuses(const KnobSet& set) {
+  const std::shared_ptr<ClDevice> device = parity_device();
+  const PinholeIntrinsics& K = synthetic_scene().K;  // both scenes are 320x240
+  return device && device_objection(set, device->limits(), K.width, K.height).has_value();
+}
+
+std::vector<KnobSet> runnable_knob_sets(const std::vector<KnobSet>& sets) {
+  std::vector<KnobSet> out;
+  for (const KnobSet& set : sets)
+    if (!parity_device_refuses(set)) out.push_back(set);
+  return out;
+}
+
+std::vector<KnobSet> runnable_stratified_knob_sets(KernelKind kind, std::size_t count,
+                                                   std::uint64_t seed) {
+  std::vector<KnobSet> out = runnable_knob_sets(stratified_knob_sets(kind, count, seed));
+  // A bounded number of further samples: a device that refuses most of the space gets fewer.
+  for (std::uint64_t more = seed + 1; out.size() < count && more <= seed + 16; ++more)
+    for (const KnobSet& set : runnable_knob_sets(stratified_knob_sets(kind, count, more)))
+      if (out.size() < count && std::find(out.begin(), out.end(), set) == out.end())
+        out.push_back(set);
+  return out;
 }
 
 VoxelDiff compare_voxels(const TsdfMap& a, const TsdfMap& b) {

@@ -71,6 +71,18 @@ FusionComparison fuse_on_both(const KnobSet& fusion, const ParityScene& scene,
 // Knob sets written out by hand (our names, other knobs at their defaults), each validated.
 std::vector<KnobSet> parsed_knob_sets(KernelKind kind, std::initializer_list<const char*> texts);
 
+// What the parity device cannot run at the scenes' 320x240 (device_objection: local memory,
+// work-group size, extensions), e.g. the 600-900 KB SdfLocal designs on a CPU device whose
+// local memory is its 512 KB L2: those sets are left out of a sweep, not failed or skipped.
+// Without a device every set is kept (the tests then skip).
+bool parity_device_refuses(const KnobSet& set);
+// The sets of `sets` the parity device can run.
+std::vector<KnobSet> runnable_knob_sets(const std::vector<KnobSet>& sets);
+// `count` valid sets the parity device can run, stratified: stratified_knob_sets(kind, count,
+// seed) with the refused ones replaced from the samples of the following seeds.
+std::vector<KnobSet> runnable_stratified_knob_sets(KernelKind kind, std::size_t count,
+                                                   std::uint64_t seed);
+
 // Hit agreement and point distance between two point maps.
 struct PointDiff {
   long hits_a = 0, hits_b = 0, hit_mismatch = 0;

@@ -94,9 +94,10 @@ std::string knob_name(const ::testing::TestParamInfo<KnobSet>& info) {
   return info.param.hash_hex();
 }
 
-INSTANTIATE_TEST_SUITE_P(Sample, CombinedParity,
-                         ::testing::ValuesIn(stratified_knob_sets(KernelKind::kCombined, 50, 1)),
-                         knob_name);
+INSTANTIATE_TEST_SUITE_P(
+    Sample, CombinedParity,
+    ::testing::ValuesIn(test::runnable_stratified_knob_sets(KernelKind::kCombined, 50, 1)),
+    knob_name);
 
 // The vector voxel loop (voxel_vector), which the stratified sample reaches only a few times:
 // each block loop form, both widths, both projection-map updates.

@@ -57,9 +57,10 @@ std::string knob_name(const ::testing::TestParamInfo<KnobSet>& info) {
   return info.param.hash_hex();
 }
 
-INSTANTIATE_TEST_SUITE_P(Sample, FusionParity,
-                         ::testing::ValuesIn(stratified_knob_sets(KernelKind::kFusion, 50, 1)),
-                         knob_name);
+INSTANTIATE_TEST_SUITE_P(
+    Sample, FusionParity,
+    ::testing::ValuesIn(test::runnable_stratified_knob_sets(KernelKind::kFusion, 50, 1)),
+    knob_name);
 
 INSTANTIATE_TEST_SUITE_P(Forms, FusionVectorParity,
                          ::testing::ValuesIn(test::parsed_knob_sets(

@@ -125,7 +125,8 @@ std::string knob_name(const ::testing::TestParamInfo<KnobSet>& info) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Sample, IcpParity,
-                         ::testing::ValuesIn(stratified_knob_sets(KernelKind::kIcp, 50, 1)),
+                         ::testing::ValuesIn(test::runnable_stratified_knob_sets(KernelKind::kIcp,
+                                                                                 50, 1)),
                          knob_name);
 
 // The vector pixel loop (pixel_vector), which the stratified sample reaches only a few times:

@@ -65,9 +65,10 @@ std::string knob_name(const ::testing::TestParamInfo<KnobSet>& info) {
   return info.param.hash_hex();
 }
 
-INSTANTIATE_TEST_SUITE_P(All, RaycastParity,
-                         ::testing::ValuesIn(enumerate_knob_sets(KernelKind::kRaycast, true)),
-                         knob_name);
+INSTANTIATE_TEST_SUITE_P(
+    All, RaycastParity,
+    ::testing::ValuesIn(test::runnable_knob_sets(enumerate_knob_sets(KernelKind::kRaycast, true))),
+    knob_name);
 
 }  // namespace
 }  // namespace kf

@@ -1,0 +1,96 @@
+#pragma once
+// The stage benchmarks' frozen input (bench_map, bench_opencl): frames 0..kFrames-1 of TUM
+// fr1/xyz with ground truth, preprocessed at the paper's settings; a map with all of them fused
+// in order; each frame's model maps cast once; and the loop that times one stage per frame.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "knobfusion/backend/cpu/cpu_map_backend.hpp"
+#include "knobfusion/core/data_dir.hpp"
+#include "knobfusion/io/open_dataset.hpp"
+#include "knobfusion/pipeline/preprocess.hpp"
+
+namespace kf::bench {
+
+constexpr std::size_t kFrames = 60;
+
+struct Fr1Frames {
+  kf::PinholeIntrinsics K;
+  std::vector<kf::DepthImage> raw_depth, depth;  // as loaded; preprocessed (0.4-5 m)
+  std::vector<kf::Pose> T_W_C;                   // ground truth
+};
+
+// Frames 0..kFrames-1 with ground truth, loaded once per process; null when the data is missing.
+inline const Fr1Frames* fr1_frames(benchmark::State& state) {
+  static const std::unique_ptr<Fr1Frames> frames = []() -> std::unique_ptr<Fr1Frames> {
+    const std::string folder = kf::shared_data_dir() + "/tum_fr1_xyz";
+    if (!std::filesystem::exists(folder + "/depth.txt")) return nullptr;
+    const auto seq = kf::open_dataset_folder(folder);
+    auto out = std::make_unique<Fr1Frames>();
+    out->K = seq->intrinsics();
+    for (std::size_t i = 0; i < seq->size() && out->depth.size() < kFrames; ++i) {
+      const std::optional<kf::Pose> T = seq->ground_truth_pose(i);
+      if (!T) continue;
+      out->raw_depth.push_back(seq->load(i).depth_m);
+      out->depth.emplace_back();
+      kf::preprocess_depth(out->raw_depth.back(), kf::PreprocessConfig{}, out->depth.back());
+      out->T_W_C.push_back(*T);
+    }
+    return out;
+  }();
+  if (!frames) state.SkipWithError("TUM fr1/xyz not found under KF_DATA_DIR");
+  return frames.get();
+}
+
+inline kf::MapFrame map_frame(const Fr1Frames& f, std::size_t i) {
+  return kf::MapFrame{&f.depth[i], nullptr, f.K, f.T_W_C[i]};
+}
+
+// Runs `stage(frame index)` once per iteration, timing only it; `prepare` runs untimed before.
+template <class Prepare, class Stage>
+void cycle_frames(benchmark::State& state, const Fr1Frames& f, Prepare&& prepare, Stage&& stage) {
+  std::size_t i = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    prepare(i);
+    state.ResumeTiming();
+    stage(i);
+    i = (i + 1) % f.depth.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+// Fuses every frame, in order, into `backend`: the steady state of a run.
+inline void fuse_all(kf::MapBackend& backend, const Fr1Frames& f) {
+  for (std::size_t i = 0; i < f.depth.size(); ++i) {
+    backend.allocate(map_frame(f, i));
+    backend.integrate(map_frame(f, i));
+  }
+}
+
+// A CPU backend with every frame fused in order.
+inline std::unique_ptr<kf::CpuMapBackend> built_map(const Fr1Frames& f) {
+  auto backend = std::make_unique<kf::CpuMapBackend>(kf::MapConfig{});
+  fuse_all(*backend, f);
+  return backend;
+}
+
+// The model maps of every frame's view, cast once (the tracking benchmarks' input).
+inline const std::vector<kf::RaycastResult>& models(const Fr1Frames& f) {
+  static const std::vector<kf::RaycastResult> out = [&] {
+    const auto backend = built_map(f);
+    std::vector<kf::RaycastResult> maps(f.depth.size());
+    for (std::size_t i = 0; i < f.depth.size(); ++i) {
+      backend->allocate(map_frame(f, i));
+      backend->raycast(f.K, f.T_W_C[i], kf::RaycastSettings{}, maps[i]);
+    }
+    return maps;
+  }();
+  return out;
+}
+
+}  // namespace kf::bench
