@@ -12,7 +12,6 @@
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
 #include "knobfusion/pipeline/preprocess.hpp"
 #include "knobfusion/tracking/depth_pyramid.hpp"
-#include "knobfusion/tracking/icp_tracker.hpp"
 #include "thread_limited_main.hpp"
 
 namespace {
@@ -127,19 +126,8 @@ void BM_IcpReduction(benchmark::State& state) {
 // The whole tracker (default settings): pyramid of frame i, tracked against the model of i-1
 // from the pose of i-1.
 void BM_Track(benchmark::State& state) {
-  const Fr1Frames* f = fr1_frames(state);
-  if (!f) return;
-  const auto& maps = models(*f);
   kf::CpuIcpBackend icp;
-  kf::IcpTracker tracker(kf::IcpTrackerConfig{}, icp);
-  kf::DepthPyramid pyramid;
-  cycle_frames(
-      state, *f, [](std::size_t) {},
-      [&](std::size_t i) {
-        const std::size_t prev = i == 0 ? 1 : i - 1;
-        kf::build_depth_pyramid(f->depth[i], f->K, 5, pyramid);
-        benchmark::DoNotOptimize(tracker.track(pyramid, maps[prev], f->T_W_C[prev]).ok);
-      });
+  kf::bench::track_stage(state, icp);
 }
 
 // Wall time, and CPU time of all threads (the work, whatever else the machine is running).

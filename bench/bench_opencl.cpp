@@ -14,8 +14,6 @@
 #include "knobfusion/backend/opencl/opencl_icp_backend.hpp"
 #include "knobfusion/backend/opencl/opencl_map_backend.hpp"
 #include "knobfusion/core/error.hpp"
-#include "knobfusion/tracking/depth_pyramid.hpp"
-#include "knobfusion/tracking/icp_tracker.hpp"
 #include "thread_limited_main.hpp"
 
 namespace {
@@ -24,6 +22,7 @@ using kf::bench::cycle_frames;
 using kf::bench::fr1_frames;
 using kf::bench::Fr1Frames;
 using kf::bench::map_frame;
+using kf::bench::track_stage;
 
 // ICP with nearest model lookups (docs/benchmarks.md: the fastest ICP design on PoCL).
 constexpr const char* kIcpNearest =
@@ -104,23 +103,6 @@ void BM_RaycastOpenCl(benchmark::State& state) {
   cycle_frames(
       state, *f, [&](std::size_t i) { backend->allocate(map_frame(*f, i)); },
       [&](std::size_t i) { backend->raycast(f->K, f->T_W_C[i], kf::RaycastSettings{}, out); });
-}
-
-// The whole track stage as the pipeline times it: the frame's pyramid, then ICP over 5 levels
-// against the model of the frame before, from that frame's pose.
-void track_stage(benchmark::State& state, kf::IcpBackend& icp) {
-  const Fr1Frames* f = fr1_frames(state);
-  if (!f) return;
-  const auto& maps = kf::bench::models(*f);
-  kf::IcpTracker tracker(kf::IcpTrackerConfig{}, icp);
-  kf::DepthPyramid pyramid;
-  cycle_frames(
-      state, *f, [](std::size_t) {},
-      [&](std::size_t i) {
-        const std::size_t prev = i == 0 ? 1 : i - 1;
-        kf::build_depth_pyramid(f->depth[i], f->K, 5, pyramid);
-        benchmark::DoNotOptimize(tracker.track(pyramid, maps[prev], f->T_W_C[prev]).ok);
-      });
 }
 
 void BM_TrackCpu(benchmark::State& state) {

@@ -1,7 +1,8 @@
 #pragma once
 // The stage benchmarks' frozen input (bench_map, bench_opencl): frames 0..kFrames-1 of TUM
 // fr1/xyz with ground truth, preprocessed at the paper's settings; a map with all of them fused
-// in order; each frame's model maps cast once; and the loop that times one stage per frame.
+// in order; each frame's model maps cast once; the loop that times one stage per frame; and the
+// track stage on any ICP backend.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -13,6 +14,8 @@
 #include "knobfusion/core/data_dir.hpp"
 #include "knobfusion/io/open_dataset.hpp"
 #include "knobfusion/pipeline/preprocess.hpp"
+#include "knobfusion/tracking/depth_pyramid.hpp"
+#include "knobfusion/tracking/icp_tracker.hpp"
 
 namespace kf::bench {
 
@@ -91,6 +94,23 @@ inline const std::vector<kf::RaycastResult>& models(const Fr1Frames& f) {
     return maps;
   }();
   return out;
+}
+
+// The whole track stage as the pipeline times it: frame i's pyramid, then ICP over 5 levels
+// against the model of frame i-1 (frame 1's for frame 0), from the pose of that frame.
+inline void track_stage(benchmark::State& state, kf::IcpBackend& icp) {
+  const Fr1Frames* f = fr1_frames(state);
+  if (!f) return;
+  const auto& maps = models(*f);
+  kf::IcpTracker tracker(kf::IcpTrackerConfig{}, icp);
+  kf::DepthPyramid pyramid;
+  cycle_frames(
+      state, *f, [](std::size_t) {},
+      [&](std::size_t i) {
+        const std::size_t prev = i == 0 ? 1 : i - 1;
+        kf::build_depth_pyramid(f->depth[i], f->K, 5, pyramid);
+        benchmark::DoNotOptimize(tracker.track(pyramid, maps[prev], f->T_W_C[prev]).ok);
+      });
 }
 
 }  // namespace kf::bench

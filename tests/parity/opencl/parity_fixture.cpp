@@ -155,6 +155,15 @@ std::vector<KnobSet> runnable_stratified_knob_sets(KernelKind kind, std::size_t 
   return out;
 }
 
+std::vector<KnobSet> raycast_parity_sets() {
+  std::vector<KnobSet> paper, vector_forms;
+  for (const KnobSet& set : enumerate_knob_sets(KernelKind::kRaycast, true))
+    (set.get("ray_vector") == 1 ? paper : vector_forms).push_back(set);
+  for (const KnobSet& set : stratified_sample(vector_forms, kRaycastVectorSample, 1))
+    paper.push_back(set);
+  return paper;
+}
+
 VoxelDiff compare_voxels(const TsdfMap& a, const TsdfMap& b) {
   VoxelDiff d;
   d.same_blocks = a.allocated_slots() == b.allocated_slots();

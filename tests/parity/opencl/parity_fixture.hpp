@@ -83,6 +83,11 @@ std::vector<KnobSet> runnable_knob_sets(const std::vector<KnobSet>& sets);
 std::vector<KnobSet> runnable_stratified_knob_sets(KernelKind kind, std::size_t count,
                                                    std::uint64_t seed);
 
+// Ray casting's sweep: every valid set with ray_vector = 1 (the paper's space), then a
+// stratified sample of kRaycastVectorSample valid sets with ray_vector > 1.
+constexpr std::size_t kRaycastVectorSample = 64;
+std::vector<KnobSet> raycast_parity_sets();
+
 // Hit agreement and point distance between two point maps.
 struct PointDiff {
   long hits_a = 0, hits_b = 0, hit_mismatch = 0;

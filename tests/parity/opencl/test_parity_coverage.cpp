@@ -22,18 +22,23 @@ TEST(ParityCoverage, EverySampledKernelKeepsFiftyRunnableSets) {
   }
 }
 
-TEST(ParityCoverage, RayCastingSweepsEveryValidSetTheDeviceRuns) {
+TEST(ParityCoverage, RayCastingSweepsThePaperSpaceAndSamplesTheVectorForms) {
   KF_REQUIRE_OPENCL();
-  const std::vector<KnobSet> valid = enumerate_knob_sets(KernelKind::kRaycast, true);
-  const std::vector<KnobSet> runnable = test::runnable_knob_sets(valid);
-  std::size_t refused = 0;
-  for (const KnobSet& set : valid) refused += test::parity_device_refuses(set);
-  EXPECT_EQ(runnable.size() + refused, valid.size());
-  // Ray casting's caches are small (hash and voxel caches of a work-group): a device that
-  // refuses more than a few of its designs would leave the sweep short of the paper's 384.
-  EXPECT_GE(runnable.size(), 384u) << refused << " of " << valid.size() << " refused";
-  std::cout << "ray casting: " << runnable.size() << " of " << valid.size()
-            << " valid sets run on this device\n";
+  const std::vector<KnobSet> sweep = test::raycast_parity_sets();
+  std::size_t paper = 0, vector_forms = 0, refused = 0;
+  for (const KnobSet& set : sweep) {
+    EXPECT_FALSE(broken_rule(set).has_value()) << set.to_string();
+    (set.get("ray_vector") == 1 ? paper : vector_forms) += 1;
+    refused += test::parity_device_refuses(set);
+  }
+  EXPECT_EQ(paper, 384u);  // every valid set of the paper's space
+  EXPECT_EQ(vector_forms, test::kRaycastVectorSample);
+  // Ray casting's caches are small: a device that refuses any of these would leave the sweep
+  // short of the paper's 384.
+  EXPECT_EQ(refused, 0u);
+  EXPECT_EQ(test::runnable_knob_sets(sweep).size(), sweep.size() - refused);
+  std::cout << "ray casting: " << sweep.size() - refused << " of " << sweep.size()
+            << " sets run on this device\n";
 }
 
 }  // namespace

@@ -1,5 +1,8 @@
-// Ray Casting on the OpenCL device against the CPU backend for every valid knob set (384): the
-// same map (uploaded from the CPU's), the same view; hits and points must agree.
+// Ray Casting on the OpenCL device against the CPU backend: every valid knob set of the paper's
+// space (ray_vector = 1: 384) and a stratified sample of 64 of our ray_vector forms (8 or 16 rays
+// a work-item: 384 more valid sets, each a PoCL build of a few seconds), those the device runs
+// (ParityCoverage checks the counts); the same map (uploaded from the CPU's), the same view;
+// hits and points must agree.
 #include <gtest/gtest.h>
 
 #include "parity_fixture.hpp"
@@ -65,10 +68,9 @@ std::string knob_name(const ::testing::TestParamInfo<KnobSet>& info) {
   return info.param.hash_hex();
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    All, RaycastParity,
-    ::testing::ValuesIn(test::runnable_knob_sets(enumerate_knob_sets(KernelKind::kRaycast, true))),
-    knob_name);
+INSTANTIATE_TEST_SUITE_P(All, RaycastParity,
+                         ::testing::ValuesIn(test::runnable_knob_sets(test::raycast_parity_sets())),
+                         knob_name);
 
 }  // namespace
 }  // namespace kf

@@ -115,8 +115,11 @@ nlohmann::json KnobSet::to_json() const {
 
 std::string KnobSet::cl_defines(bool intel_fpga) const {
   std::string s;
+  // FPGA-only knobs change nothing elsewhere (the kernels read them only under KF_FPGA): left
+  // out, sets that differ only in them share one build (ProgramCache keys on these options).
   for (const KnobDef& def : knob_space(kind_).knobs)
-    s += fmt::format("-DKF_{}={} ", upper(def.name), values_.at(def.name));
+    if (intel_fpga || !def.fpga_only)
+      s += fmt::format("-DKF_{}={} ", upper(def.name), values_.at(def.name));
   if (intel_fpga) s += "-DKF_INTEL_FPGA=1 ";
   return s;
 }
@@ -246,7 +249,11 @@ std::vector<KnobSet> enumerate_knob_sets(KernelKind kind, bool valid_only) {
 }
 
 std::vector<KnobSet> stratified_knob_sets(KernelKind kind, std::size_t count, std::uint64_t seed) {
-  std::vector<KnobSet> all = enumerate_knob_sets(kind, true);
+  return stratified_sample(enumerate_knob_sets(kind, true), count, seed);
+}
+
+std::vector<KnobSet> stratified_sample(std::vector<KnobSet> all, std::size_t count,
+                                       std::uint64_t seed) {
   if (all.size() <= count) return all;
   std::mt19937_64 rng(seed);
   std::shuffle(all.begin(), all.end(), rng);

@@ -72,5 +72,8 @@ std::vector<KnobSet> enumerate_knob_sets(KernelKind kind, bool valid_only);
 // valid set takes appears at least once (greedy cover in a seeded random order), then random
 // others; all of them when the space has fewer. Deterministic for a seed.
 std::vector<KnobSet> stratified_knob_sets(KernelKind kind, std::size_t count, std::uint64_t seed);
+// The same stratified choice of `count` among `sets` (e.g. a part of a space).
+std::vector<KnobSet> stratified_sample(std::vector<KnobSet> sets, std::size_t count,
+                                       std::uint64_t seed);
 
 }  // namespace kf
