@@ -45,9 +45,7 @@ void BM_Fuse(benchmark::State& state) {
   const Fr1Frames* f = fr1_frames(state);
   if (!f) return;
   static const auto backend = built_map(*f);
-  cycle_frames(
-      state, *f, [&](std::size_t i) { backend->allocate(map_frame(*f, i)); },
-      [&](std::size_t i) { backend->integrate(map_frame(*f, i)); });
+  kf::bench::fuse_stage(state, *f, *backend);
   state.counters["visible_blocks"] =
       static_cast<double>(backend->allocator().visible_slots().size());
 }
@@ -56,10 +54,7 @@ void raycast_stage(benchmark::State& state, const kf::RaycastSettings& settings)
   const Fr1Frames* f = fr1_frames(state);
   if (!f) return;
   static const auto backend = built_map(*f);
-  kf::RaycastResult result;
-  cycle_frames(
-      state, *f, [&](std::size_t i) { backend->allocate(map_frame(*f, i)); },
-      [&](std::size_t i) { backend->raycast(f->K, f->T_W_C[i], settings, result); });
+  kf::bench::raycast_stage(state, *f, *backend, settings);
 }
 
 // Range image + march + normals, interpolate and refine on (the paper's defaults).

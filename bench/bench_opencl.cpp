@@ -2,27 +2,22 @@
 // fr1/xyz input of bench_map (fr1_fixture.hpp): each OpenCL benchmark builds its own map on the
 // device from the same frames, then times the stage as the pipeline runs it (uploads, kernels,
 // read-backs). The CPU figures of the same run make the ratio docs/benchmarks.md reports.
-// Knob sets: the cpu-fast preset, and for ICP also the fastest design with nearest lookups.
+// Backends as the pipeline makes them (make_map_backend, make_icp_backend): the CPU, or PoCL
+// with the cpu-fast preset; for ICP also the fastest design with nearest lookups.
 #include <benchmark/benchmark.h>
 
 #include <memory>
 #include <string>
 
 #include "fr1_fixture.hpp"
-#include "knobfusion/backend/cpu/cpu_icp_backend.hpp"
-#include "knobfusion/backend/opencl/knobs/presets.hpp"
-#include "knobfusion/backend/opencl/opencl_icp_backend.hpp"
-#include "knobfusion/backend/opencl/opencl_map_backend.hpp"
 #include "knobfusion/core/error.hpp"
+#include "knobfusion/pipeline/backend_factory.hpp"
 #include "thread_limited_main.hpp"
 
 namespace {
 
-using kf::bench::cycle_frames;
 using kf::bench::fr1_frames;
 using kf::bench::Fr1Frames;
-using kf::bench::map_frame;
-using kf::bench::track_stage;
 
 // ICP with nearest model lookups (docs/benchmarks.md: the fastest ICP design on PoCL).
 constexpr const char* kIcpNearest =
@@ -30,106 +25,71 @@ constexpr const char* kIcpNearest =
     "nabla_sumtype=unrolled,hessian_sumtype=unrolled,shift_register=2,flatten_loop=1,use_wi=1,"
     "wg_size=32,pixel_vector=16";
 
-std::shared_ptr<kf::ClDevice> device(benchmark::State& state) {
-  static const std::shared_ptr<kf::ClDevice> d = []() -> std::shared_ptr<kf::ClDevice> {
+// The pipeline's own choice of backends: the CPU, or PoCL (the first OpenCL device) with the
+// cpu-fast preset, `icp_knobs` on top.
+kf::BackendChoice choice(bool opencl, const std::string& icp_knobs = "") {
+  kf::BackendChoice c;
+  if (opencl) {
+    c.map_backend = c.icp_backend = "opencl";
+    c.preset = "cpu-fast";
+    c.icp_knobs = icp_knobs;
+  }
+  return c;
+}
+
+// A map backend with every frame fused, built once per process for each of CPU and OpenCL;
+// null (the benchmark skipped) when it cannot be made, e.g. without an OpenCL device.
+kf::MapBackend* built_map(benchmark::State& state, const Fr1Frames& f, bool opencl) {
+  static std::unique_ptr<kf::MapBackend> backends[2];
+  std::unique_ptr<kf::MapBackend>& backend = backends[opencl ? 1 : 0];
+  if (!backend) {
     try {
-      return kf::ClDevice::open("");
-    } catch (const kf::Error&) {
+      backend = kf::make_map_backend(choice(opencl), kf::PipelineConfig{}, f.K.width, f.K.height);
+    } catch (const kf::Error& e) {
+      state.SkipWithError(e.what());
       return nullptr;
     }
-  }();
-  if (!d) state.SkipWithError("no OpenCL device");
-  return d;
-}
-
-kf::OpenClMapKnobs cpu_fast_map_knobs() {
-  const kf::KnobPreset& p = kf::knob_preset("cpu-fast");
-  kf::OpenClMapKnobs k;
-  k.fusion = p.fusion;
-  k.raycast = p.raycast;
-  k.combined = p.combined;
-  return k;
-}
-
-// An OpenCL map backend with every frame fused, built once per process.
-kf::OpenClMapBackend* device_map(benchmark::State& state, const Fr1Frames& f) {
-  static std::unique_ptr<kf::OpenClMapBackend> backend;
-  if (!backend) {
-    const auto d = device(state);
-    if (!d) return nullptr;
-    backend = std::make_unique<kf::OpenClMapBackend>(kf::MapConfig{}, d, cpu_fast_map_knobs(),
-                                                     f.K.width, f.K.height);
     kf::bench::fuse_all(*backend, f);
   }
   return backend.get();
 }
 
-void BM_FuseCpu(benchmark::State& state) {
+// state.range(0): 0 the CPU backend, 1 OpenCL.
+void BM_Fuse(benchmark::State& state) {
   const Fr1Frames* f = fr1_frames(state);
   if (!f) return;
-  static const auto backend = kf::bench::built_map(*f);
-  cycle_frames(
-      state, *f, [&](std::size_t i) { backend->allocate(map_frame(*f, i)); },
-      [&](std::size_t i) { backend->integrate(map_frame(*f, i)); });
-}
-
-void BM_FuseOpenCl(benchmark::State& state) {
-  const Fr1Frames* f = fr1_frames(state);
-  if (!f) return;
-  kf::OpenClMapBackend* backend = device_map(state, *f);
-  if (!backend) return;
-  cycle_frames(
-      state, *f, [&](std::size_t i) { backend->allocate(map_frame(*f, i)); },
-      [&](std::size_t i) { backend->integrate(map_frame(*f, i)); });
+  if (kf::MapBackend* backend = built_map(state, *f, state.range(0) == 1))
+    kf::bench::fuse_stage(state, *f, *backend);
 }
 
 // Interpolated and refined on both (cpu-fast's ray-casting knobs; the CPU's defaults).
-void BM_RaycastCpu(benchmark::State& state) {
+void BM_Raycast(benchmark::State& state) {
   const Fr1Frames* f = fr1_frames(state);
   if (!f) return;
-  static const auto backend = kf::bench::built_map(*f);
-  kf::RaycastResult out;
-  cycle_frames(
-      state, *f, [&](std::size_t i) { backend->allocate(map_frame(*f, i)); },
-      [&](std::size_t i) { backend->raycast(f->K, f->T_W_C[i], kf::RaycastSettings{}, out); });
+  if (kf::MapBackend* backend = built_map(state, *f, state.range(0) == 1))
+    kf::bench::raycast_stage(state, *f, *backend, kf::RaycastSettings{});
 }
 
-void BM_RaycastOpenCl(benchmark::State& state) {
+// state.range(0): 0 the CPU backend, 1 OpenCL with cpu-fast (interpolated lookups), 2 OpenCL
+// with nearest lookups.
+void BM_Track(benchmark::State& state) {
   const Fr1Frames* f = fr1_frames(state);
   if (!f) return;
-  kf::OpenClMapBackend* backend = device_map(state, *f);
-  if (!backend) return;
-  kf::RaycastResult out;
-  cycle_frames(
-      state, *f, [&](std::size_t i) { backend->allocate(map_frame(*f, i)); },
-      [&](std::size_t i) { backend->raycast(f->K, f->T_W_C[i], kf::RaycastSettings{}, out); });
-}
-
-void BM_TrackCpu(benchmark::State& state) {
-  kf::CpuIcpBackend icp;
-  track_stage(state, icp);
-}
-
-// state.range(0): 0 the cpu-fast knobs (interpolated lookups), 1 nearest lookups.
-void BM_TrackOpenCl(benchmark::State& state) {
-  const Fr1Frames* f = fr1_frames(state);
-  if (!f) return;
-  const auto d = device(state);
-  if (!d) return;
-  const kf::KnobSet knobs = state.range(0) == 0
-                                ? kf::knob_preset("cpu-fast").icp
-                                : kf::KnobSet::parse(kf::KernelKind::kIcp, kIcpNearest);
-  kf::OpenClIcpBackend icp(d, knobs, f->K.width, f->K.height);
-  track_stage(state, icp);
+  std::unique_ptr<kf::IcpBackend> icp;
+  try {
+    icp = kf::make_icp_backend(choice(state.range(0) > 0, state.range(0) == 2 ? kIcpNearest : ""),
+                               kf::PipelineConfig{}, f->K.width, f->K.height);
+  } catch (const kf::Error& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  kf::bench::track_stage(state, *icp);
 }
 
 #define KF_STAGE_BENCHMARK(fn) BENCHMARK(fn)->Unit(benchmark::kMillisecond)->UseRealTime()
-KF_STAGE_BENCHMARK(BM_FuseCpu);
-KF_STAGE_BENCHMARK(BM_FuseOpenCl);
-KF_STAGE_BENCHMARK(BM_RaycastCpu);
-KF_STAGE_BENCHMARK(BM_RaycastOpenCl);
-KF_STAGE_BENCHMARK(BM_TrackCpu);
-KF_STAGE_BENCHMARK(BM_TrackOpenCl)->ArgName("nearest")->Arg(0)->Arg(1);
+KF_STAGE_BENCHMARK(BM_Fuse)->ArgName("opencl")->Arg(0)->Arg(1);
+KF_STAGE_BENCHMARK(BM_Raycast)->ArgName("opencl")->Arg(0)->Arg(1);
+KF_STAGE_BENCHMARK(BM_Track)->ArgName("backend")->Arg(0)->Arg(1)->Arg(2);
 
 }  // namespace
 

@@ -96,6 +96,23 @@ inline const std::vector<kf::RaycastResult>& models(const Fr1Frames& f) {
   return out;
 }
 
+// Fuses frame after frame into a backend holding the built map (its visible list rebuilt
+// untimed first).
+inline void fuse_stage(benchmark::State& state, const Fr1Frames& f, kf::MapBackend& backend) {
+  cycle_frames(
+      state, f, [&](std::size_t i) { backend.allocate(map_frame(f, i)); },
+      [&](std::size_t i) { backend.integrate(map_frame(f, i)); });
+}
+
+// Casts each frame's view through a backend holding the built map.
+inline void raycast_stage(benchmark::State& state, const Fr1Frames& f, kf::MapBackend& backend,
+                          const kf::RaycastSettings& settings) {
+  kf::RaycastResult result;
+  cycle_frames(
+      state, f, [&](std::size_t i) { backend.allocate(map_frame(f, i)); },
+      [&](std::size_t i) { backend.raycast(f.K, f.T_W_C[i], settings, result); });
+}
+
 // The whole track stage as the pipeline times it: frame i's pyramid, then ICP over 5 levels
 // against the model of frame i-1 (frame 1's for frame 0), from the pose of that frame.
 inline void track_stage(benchmark::State& state, kf::IcpBackend& icp) {

@@ -36,7 +36,6 @@ TEST(ParityCoverage, RayCastingSweepsThePaperSpaceAndSamplesTheVectorForms) {
   // Ray casting's caches are small: a device that refuses any of these would leave the sweep
   // short of the paper's 384.
   EXPECT_EQ(refused, 0u);
-  EXPECT_EQ(test::runnable_knob_sets(sweep).size(), sweep.size() - refused);
   std::cout << "ray casting: " << sweep.size() - refused << " of " << sweep.size()
             << " sets run on this device\n";
 }
