@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.22)
 project(knobfusion VERSION 0.1.0 LANGUAGES C CXX)
 
 option(KF_WITH_OPENCL "Build the OpenCL backend" ON)
-option(KF_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(KF_NATIVE "Compile everything for the build machine's CPU (-march=native), not one binary for all" OFF)
 option(KF_WERROR "Treat warnings as errors" ON)
 option(KF_BUILD_TESTS "Build the tests" ON)
 option(KF_BUILD_BENCH "Build the benchmarks" ON)

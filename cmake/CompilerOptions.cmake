@@ -7,12 +7,22 @@ function(kf_set_compiler_options target)
     $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<BOOL:${KF_WERROR}>>:-Werror>)
 endfunction()
 
-# Optimisation is set globally so that vectorisable loops over voxels get AVX where the
-# build machine has it (the binary is built where it runs: setup script and CI both build).
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+# One binary for every CPU of its architecture: the code outside the lane kernels is compiled
+# for a 128-bit baseline (x86-64-v2: SSE4.2, every x86-64 CPU since 2009; aarch64: ASIMD), and
+# the lane kernels once per Highway target, chosen at run time (core/simd_target.hpp).
+# KF_NATIVE=ON compiles everything for the build machine instead (then only its best target).
 if(KF_NATIVE)
   add_compile_options(-march=native)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  add_compile_options(-march=x86-64-v2)
 endif()
+# Highway's SSE4 target would also require PCLMUL/AES, which x86-64-v2 lacks and the lane code
+# does not use. The targets compiled: SSE4, AVX2, AVX3 (AVX-512) on x86-64; NEON on aarch64
+# (SVE is left out: no SVE code path is tested or timed yet).
+add_compile_definitions(HWY_DISABLE_PCLMUL_AES
+                        "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")

@@ -9,6 +9,8 @@ find_package(JPEG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 find_package(TBB REQUIRED)
+# Google Highway (Debian libhwy-dev): the CPU backend's lane code, one source for every target.
+find_package(hwy 1.0 REQUIRED)
 find_package(Threads REQUIRED)
 if(KF_WITH_OPENCL)
   find_package(OpenCL REQUIRED)
