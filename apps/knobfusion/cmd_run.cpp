@@ -11,6 +11,7 @@
 #include "knobfusion/pipeline/run_outputs.hpp"
 #include "knobfusion/pipeline/run_report.hpp"
 #include "setting_flags.hpp"
+#include "simd_option.hpp"
 
 namespace kf::cli {
 
@@ -30,6 +31,7 @@ struct RunCommand {
   bool quiet = false;
   int previews = 3;
   SettingFlags settings;
+  std::string simd;
 };
 
 void write_previews(const RunCommand& cmd, const FrameLog& log, const RgbdFrame* frame,
@@ -48,6 +50,7 @@ void write_previews(const RunCommand& cmd, const FrameLog& log, const RgbdFrame*
 }
 
 void execute(RunCommand& cmd) {
+  apply_simd_option(cmd.simd);
   PipelineConfig config = cmd.settings.resolve();
   config.combined_kernel = config.combined_kernel || cmd.backends.combined;
   cmd.backends.combined = config.combined_kernel;
@@ -141,6 +144,7 @@ void add_run_command(CLI::App& app) {
                   "number of depth previews written to DIR/depth_previews")
       ->capture_default_str();
   sub->add_flag("--quiet,-q", cmd->quiet, "no progress bar");
+  add_simd_option(sub, cmd->simd);
   cmd->settings.add_to(sub);
   sub->callback([cmd] { execute(*cmd); });
 }

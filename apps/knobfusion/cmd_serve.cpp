@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "knobfusion/server/server.hpp"
 #include "setting_flags.hpp"
+#include "simd_option.hpp"
 
 namespace kf::cli {
 
@@ -23,9 +24,11 @@ struct ServeCommand {
   double max_payload_mb = 16;
   bool no_mesh = false;
   SettingFlags settings;
+  std::string simd;
 };
 
 void execute(ServeCommand& cmd) {
+  apply_simd_option(cmd.simd);
   server::ServerOptions& o = cmd.server;
   o.session.config = cmd.settings.resolve();
   o.session.config.combined_kernel =
@@ -122,6 +125,7 @@ void add_serve_command(CLI::App& app) {
                 "fuse and ray cast with the Combined kernel");
   sub->add_flag("--no-mesh", cmd->no_mesh, "skip marching cubes at shutdown");
   sub->add_flag("--mesh-ascii", o.session.outputs.mesh_ascii, "write the mesh as ASCII PLY");
+  add_simd_option(sub, cmd->simd);
   cmd->settings.add_to(sub);
   sub->callback([cmd] { execute(*cmd); });
 }

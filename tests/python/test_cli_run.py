@@ -85,3 +85,34 @@ def test_synth_export_reads_back_as_tum(kf_binary, tmp_path):
     r = run(kf_binary, "run", tmp_path / "seq", "--out", tmp_path / "o", "--quiet", "--no-mesh", "--poses", "gt")
     assert r.returncode == 0, r.stderr
     assert json.loads((tmp_path / "o" / "report.json").read_text())["frames"]["fused"] == 5
+
+
+def supported_simd_targets(kf_binary):
+    r = run(kf_binary, "info")
+    assert r.returncode == 0, r.stderr
+    line = next(l for l in r.stdout.splitlines() if l.startswith("SIMD target:"))
+    return line.split("this CPU runs: ")[1].split(" (")[0].split(", ")
+
+
+def test_every_simd_target_gives_the_same_trajectory(kf_binary, tmp_path):
+    targets = supported_simd_targets(kf_binary)
+    assert targets[:2] == ["scalar", "baseline"]
+    trajectories = {}
+    for target in targets:
+        out = tmp_path / target
+        r = run(kf_binary, "run", TINY, "--out", out, "--quiet", "--no-mesh", "--previews", 0, "--simd", target)
+        assert r.returncode == 0, r.stderr
+        report = json.loads((out / "report.json").read_text())
+        assert report["simd"]["target"] == target
+        trajectories[target] = read_tum(out / "trajectory.txt")
+    for target, t in trajectories.items():
+        assert np.abs(t[:, 1:8] - trajectories["scalar"][:, 1:8]).max() <= 1e-4, target
+
+
+def test_simd_target_from_the_environment_and_bad_values(kf_binary, tmp_path):
+    r = subprocess.run([str(kf_binary), "info"], capture_output=True, text=True, env={"KF_SIMD": "scalar"})
+    assert r.returncode == 0 and "SIMD target: scalar" in r.stdout, r.stdout + r.stderr
+    r = subprocess.run([str(kf_binary), "info"], capture_output=True, text=True, env={"KF_SIMD": "avx1024"})
+    assert r.returncode == 1 and "KF_SIMD" in r.stderr and "avx1024" in r.stderr, r.stderr
+    r = run(kf_binary, "run", TINY, "--out", tmp_path, "--quiet", "--simd", "sse9")
+    assert r.returncode != 0 and "sse9" in r.stderr

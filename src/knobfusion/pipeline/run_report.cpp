@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "knobfusion/core/error.hpp"
+#include "knobfusion/core/simd_target.hpp"
 #include "knobfusion/eval/ate.hpp"
 #include "knobfusion/eval/eval_json.hpp"
 #include "knobfusion/eval/rpe.hpp"
@@ -66,6 +67,8 @@ nlohmann::json make_run_report(const RunDescription& what, const Sequence& seque
                         {"combined", what.backends.combined},
                         {"device", what.backends.device},
                         {"details", what.backend_details}};
+  report["simd"] = {{"target", simd_target_name(active_simd_target())},
+                    {"description", active_simd_description()}};
   report["settings"] = to_json_value(pipeline.config());
   nlohmann::json kernels = kernels_json(pipeline.map_backend().kernel_report());
   const nlohmann::json icp_kernels = kernels_json(pipeline.icp_backend().kernel_report());
