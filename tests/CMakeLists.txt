@@ -45,3 +45,7 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
   add_subdirectory(python)
 endif()
+
+add_test(NAME no_x86_intrinsics_in_src
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/src -P ${CMAKE_CURRENT_SOURCE_DIR}/no_intrinsics.cmake)
+set_tests_properties(no_x86_intrinsics_in_src PROPERTIES LABELS unit)
