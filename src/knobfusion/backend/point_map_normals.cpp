@@ -1,21 +1,53 @@
-#include "knobfusion/backend/point_map_normals.hpp"
+// compute_point_map_normals: shared/raycast.h's kf_point_map_normal at every interior pixel,
+// a row at a time in Highway lanes (point_normals_lanes-inl.h, the same bits on every
+// target) or, for KF_SIMD=scalar and each row's last pixels, through the shared function.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "knobfusion/backend/point_map_normals.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+#include <hwy/highway.h>
+
+#include "knobfusion/backend/point_normals_lanes-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace kf::HWY_NAMESPACE {
+
+// Pixels 1 .. of interior row y while a whole vector of them is interior; returns the first
+// pixel left for the scalar loop.
+int NormalsRowLanes(const Float4* up, const Float4* mid, const Float4* down, int width,
+                    Float4* out) {
+  const DF d;
+  const int n = static_cast<int>(hn::Lanes(d));
+  const VF zero = hn::Zero(d);
+  int x = 1;
+  for (; x + n <= width - 1; x += n) {
+    const PointLanes c = load_points(mid + x);
+    const PointLanes l = load_points(mid + x - 1), r = load_points(mid + x + 1);
+    const PointLanes u = load_points(up + x), dn = load_points(down + x);
+    // normal_at's `w <= 0` tests, negated: a NaN w passes there as here.
+    MF valid = hn::Not(hn::Le(c.w, zero));
+    for (const PointLanes* p : {&l, &r, &u, &dn}) valid = hn::AndNot(hn::Le(p->w, zero), valid);
+    store_points(point_map_normals(valid, l, r, u, dn), out + x);
+  }
+  return x;
+}
+
+}  // namespace kf::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 
+#include "knobfusion/backend/point_map_normals.hpp"
+#include "knobfusion/core/simd_target.hpp"
 #include "knobfusion/shared/raycast.h"
 
-#if defined(__AVX512F__)
-#define KF_NORMALS_AVX512 1
-// GCC 12's _mm512_undefined_* initialise a variable from itself, which -Wuninitialized
-// reports wherever those intrinsics are inlined (a known false positive).
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#include "knobfusion/backend/point_normals_avx512.hpp"
-#endif
-
 namespace kf {
+
+HWY_EXPORT(NormalsRowLanes);
 
 namespace {
 
@@ -34,24 +66,6 @@ Float4 normal_at(const Image<Float4>& points, int x, int y) {
   return Float4{n.x, n.y, n.z, 1.0f};
 }
 
-#if KF_NORMALS_AVX512
-
-// normal_at for pixels x .. x + 15 of row y (all interior): kf_point_map_normal's operations in
-// the same order, one pixel per lane, so the same bits.
-void normals16(const Image<Float4>& points, int x, int y, Float4* out) {
-  using avx512::load16;
-  using avx512::Points16;
-  const Points16 c = load16(&points.at(x, y));
-  const Points16 l = load16(&points.at(x - 1, y)), r = load16(&points.at(x + 1, y));
-  const Points16 u = load16(&points.at(x, y - 1)), d = load16(&points.at(x, y + 1));
-  const __m512 zero = _mm512_setzero_ps();
-  __mmask16 valid = _mm512_cmp_ps_mask(c.w, zero, _CMP_GT_OQ);
-  for (const Points16* p : {&l, &r, &u, &d}) valid &= _mm512_cmp_ps_mask(p->w, zero, _CMP_GT_OQ);
-  avx512::store16(out, avx512::point_map_normals(valid, l, r, u, d));
-}
-
-#endif
-
 }  // namespace
 
 void compute_point_map_normals(RaycastResult& result) {
@@ -66,18 +80,21 @@ void compute_point_map_normals(RaycastResult& result) {
   }
   std::fill(&result.normals_W.at(0, 0), &result.normals_W.at(0, 0) + w, Float4{});
   std::fill(&result.normals_W.at(0, h - 1), &result.normals_W.at(0, h - 1) + w, Float4{});
-  tbb::parallel_for(tbb::blocked_range<int>(1, h - 1, 16),
-                    [&](const tbb::blocked_range<int>& rows) {
-                      for (int y = rows.begin(); y < rows.end(); ++y) {
-                        Float4* out = &result.normals_W.at(0, y);
-                        out[0] = out[w - 1] = Float4{};
-                        int x = 1;
-#if KF_NORMALS_AVX512
-                        for (; x + 16 <= w - 1; x += 16) normals16(points, x, y, out + x);
-#endif
-                        for (; x < w - 1; ++x) out[x] = normal_at(points, x, y);
-                      }
-                    });
+  const bool scalar = simd_use_scalar();
+  tbb::parallel_for(
+      tbb::blocked_range<int>(1, h - 1, 16), [&](const tbb::blocked_range<int>& rows) {
+        for (int y = rows.begin(); y < rows.end(); ++y) {
+          Float4* out = &result.normals_W.at(0, y);
+          out[0] = out[w - 1] = Float4{};
+          const int x0 =
+              scalar ? 1
+                     : HWY_DYNAMIC_DISPATCH(NormalsRowLanes)(&points.at(0, y - 1), &points.at(0, y),
+                                                             &points.at(0, y + 1), w, out);
+          for (int x = x0; x < w - 1; ++x) out[x] = normal_at(points, x, y);
+        }
+      });
 }
 
 }  // namespace kf
+
+#endif  // HWY_ONCE

@@ -1,4 +1,124 @@
-#include "knobfusion/tracking/depth_pyramid.hpp"
+// The depth and model pyramids. The halved depth, the normals of each level and the halved
+// model maps run a row at a time in Highway lanes (any lane count, the target chosen at run time),
+// each lane doing the scalar loop's float operations in the same order, so every target gives the
+// scalar loops' bits (tests/unit/cpu_backend/test_pyramid_parity.cpp); KF_SIMD=scalar and each
+// row's last pixels run the scalar loops.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "knobfusion/tracking/depth_pyramid.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+#include <hwy/highway.h>
+
+#include "knobfusion/backend/point_normals_lanes-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace kf::HWY_NAMESPACE {
+
+// downsample_depth's pixels of an output row from 0 on while a whole vector fits (top / bottom:
+// the input rows 2y, 2y + 1), one per lane with the scalar loop's operations. Returns the first
+// pixel left for the scalar loop.
+int DownsampleDepthRowLanes(const float* top, const float* bottom, float max_spread_m,
+                            int out_width, float* out) {
+  const DF d;
+  const int n = static_cast<int>(hn::Lanes(d));
+  const VF zero = hn::Zero(d), one = hn::Set(d, 1.0f), spread = hn::Set(d, max_spread_m);
+  int x = 0;
+  for (; x + n <= out_width; x += n) {
+    const VF t0 = hn::LoadU(d, top + 2 * x), t1 = hn::LoadU(d, top + 2 * x + n);
+    const VF b0 = hn::LoadU(d, bottom + 2 * x), b1 = hn::LoadU(d, bottom + 2 * x + n);
+    // top[2x], top[2x + 1], bottom[2x], bottom[2x + 1].
+    const VF v[4] = {hn::ConcatEven(d, t1, t0), hn::ConcatOdd(d, t1, t0), hn::ConcatEven(d, b1, b0),
+                     hn::ConcatOdd(d, b1, b0)};
+    VF lo = hn::Set(d, 1e30f);
+    for (const VF& s : v)  // if (d > 0) lo = std::min(lo, d), i.e. d < lo ? d : lo
+      lo = hn::IfThenElse(hn::And(hn::Gt(s, zero), hn::Lt(s, lo)), s, lo);
+    VF sum = zero, count = zero;  // count: small whole numbers, exact in float
+    for (const VF& s : v) {
+      const MF take = hn::And(hn::Gt(s, zero), hn::Le(hn::Sub(s, lo), spread));
+      sum = hn::IfThenElse(take, hn::Add(sum, s), sum);
+      count = hn::IfThenElse(take, hn::Add(count, one), count);
+    }
+    hn::StoreU(hn::IfThenElseZero(hn::Gt(count, zero), hn::Div(sum, count)), d, out + x);
+  }
+  return x;
+}
+
+// depth_normals' pixels of an interior row (up / mid / down: the depth rows y - 1, y, y + 1;
+// ray_y3: their ray_y) from 1 on while a whole vector is interior, one pixel per lane with the
+// scalar loop's operations. Returns the first pixel left for the scalar loop.
+int DepthNormalsRowLanes(const float* up, const float* mid, const float* down, const float* ray_x,
+                         const float* ray_y3, int width, Float4* out) {
+  const DF d;
+  const int n = static_cast<int>(hn::Lanes(d));
+  const VF zero = hn::Zero(d);
+  const VF ry_u = hn::Set(d, ray_y3[0]), ry_m = hn::Set(d, ray_y3[1]), ry_d = hn::Set(d, ray_y3[2]);
+  int x = 1;
+  for (; x + n <= width - 1; x += n) {
+    const VF dl = hn::LoadU(d, mid + x - 1), dm = hn::LoadU(d, mid + x);
+    const VF dr = hn::LoadU(d, mid + x + 1), du = hn::LoadU(d, up + x);
+    const VF dd = hn::LoadU(d, down + x);
+    // `<= 0` as the scalar test: a NaN depth is not a hole there either.
+    MF hole = hn::Le(dm, zero);
+    for (const VF& v : {dl, dr, du, dd}) hole = hn::Or(hole, hn::Le(v, zero));
+    const VF rx_l = hn::LoadU(d, ray_x + x - 1), rx_m = hn::LoadU(d, ray_x + x);
+    const VF rx_r = hn::LoadU(d, ray_x + x + 1);
+    // point(x, y, d) = (ray_x[x] d, ray_y[y] d, d).
+    const PointLanes l{hn::Mul(rx_l, dl), hn::Mul(ry_m, dl), dl, zero};
+    const PointLanes r{hn::Mul(rx_r, dr), hn::Mul(ry_m, dr), dr, zero};
+    const PointLanes u{hn::Mul(rx_m, du), hn::Mul(ry_u, du), du, zero};
+    const PointLanes dn{hn::Mul(rx_m, dd), hn::Mul(ry_d, dd), dd, zero};
+    store_points(point_map_normals(hn::Not(hole), l, r, u, dn), out + x);
+  }
+  return x;
+}
+
+// downsample_with_holes' pixels of an output row from 0 on while a whole vector fits, one per
+// lane with the scalar loop's operations (top / bottom: the input rows 2y, 2y + 1). Returns the
+// first pixel left for the scalar loop.
+int DownsampleWithHolesRowLanes(const Float4* top, const Float4* bottom, bool renormalize,
+                                int out_width, Float4* out) {
+  const DF d;
+  const int n = static_cast<int>(hn::Lanes(d));
+  const VF zero = hn::Zero(d), four = hn::Set(d, 4.0f);
+  // The even and the odd ones of 2n consecutive Float4s.
+  const auto load_pairs = [&](const Float4* p, PointLanes& even, PointLanes& odd) {
+    const PointLanes a = load_points(p), b = load_points(p + n);
+    even = {hn::ConcatEven(d, b.x, a.x), hn::ConcatEven(d, b.y, a.y), hn::ConcatEven(d, b.z, a.z),
+            hn::ConcatEven(d, b.w, a.w)};
+    odd = {hn::ConcatOdd(d, b.x, a.x), hn::ConcatOdd(d, b.y, a.y), hn::ConcatOdd(d, b.z, a.z),
+           hn::ConcatOdd(d, b.w, a.w)};
+  };
+  int x = 0;
+  for (; x + n <= out_width; x += n) {
+    PointLanes s[4];  // top[2x], top[2x + 1], bottom[2x], bottom[2x + 1]
+    load_pairs(top + 2 * x, s[0], s[1]);
+    load_pairs(bottom + 2 * x, s[2], s[3]);
+    MF hole = hn::Le(s[0].w, zero);
+    for (int k = 1; k < 4; ++k) hole = hn::Or(hole, hn::Le(s[k].w, zero));
+    const auto mean = [&](VF PointLanes::*c) {
+      return hn::Div(hn::Add(hn::Add(hn::Add(s[0].*c, s[1].*c), s[2].*c), s[3].*c), four);
+    };
+    PointLanes m{mean(&PointLanes::x), mean(&PointLanes::y), mean(&PointLanes::z),
+                 hn::Set(d, 1.0f)};
+    if (renormalize) {
+      const VF len =
+          hn::Sqrt(hn::Add(hn::Add(hn::Mul(m.x, m.x), hn::Mul(m.y, m.y)), hn::Mul(m.z, m.z)));
+      hole = hn::Or(hole, hn::Le(len, zero));
+      m.x = hn::Div(m.x, len);
+      m.y = hn::Div(m.y, len);
+      m.z = hn::Div(m.z, len);
+    }
+    const MF keep = hn::Not(hole);
+    store_points({hn::IfThenElseZero(keep, m.x), hn::IfThenElseZero(keep, m.y),
+                  hn::IfThenElseZero(keep, m.z), hn::IfThenElseZero(keep, m.w)},
+                 out + x);
+  }
+  return x;
+}
+
+}  // namespace kf::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -6,17 +126,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "knobfusion/core/simd_target.hpp"
 #include "knobfusion/shared/raycast.h"
-
-#if defined(__AVX512F__)
-#define KF_PYRAMID_AVX512 1
-// GCC 12's _mm512_undefined_* initialise a variable from itself, which -Wuninitialized
-// reports wherever those intrinsics are inlined (a known false positive).
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#include "knobfusion/backend/point_normals_avx512.hpp"
-#endif
+#include "knobfusion/tracking/depth_pyramid.hpp"
 
 namespace kf {
+
+HWY_EXPORT(DownsampleDepthRowLanes);
+HWY_EXPORT(DepthNormalsRowLanes);
+HWY_EXPORT(DownsampleWithHolesRowLanes);
 
 namespace {
 
@@ -31,80 +149,21 @@ void ensure_size(Image<T>& image, int width, int height) {
   if (image.width() != width || image.height() != height) image.resize(width, height, T{});
 }
 
-#if KF_PYRAMID_AVX512
-// depth_normals' pixels x .. x + 15 of an interior row (up / mid / down: the depth rows y - 1,
-// y, y + 1; ray_y: its three rows' ray_y), one pixel per lane with the scalar loop's operations.
-void depth_normals16(const float* up, const float* mid, const float* down, const float* ray_x,
-                     const float ray_y[3], int x, Float4* out) {
-  const __m512 zero = _mm512_setzero_ps();
-  const __m512 dl = _mm512_loadu_ps(mid + x - 1), dm = _mm512_loadu_ps(mid + x);
-  const __m512 dr = _mm512_loadu_ps(mid + x + 1), du = _mm512_loadu_ps(up + x);
-  const __m512 dd = _mm512_loadu_ps(down + x);
-  __mmask16 hole = 0;  // `<= 0` as the scalar test: a NaN depth is not a hole there either
-  for (__m512 v : {dm, dl, dr, du, dd}) hole |= _mm512_cmp_ps_mask(v, zero, _CMP_LE_OQ);
-  const __m512 rx_l = _mm512_loadu_ps(ray_x + x - 1), rx_m = _mm512_loadu_ps(ray_x + x);
-  const __m512 rx_r = _mm512_loadu_ps(ray_x + x + 1);
-  const __m512 ry_u = _mm512_set1_ps(ray_y[0]), ry_m = _mm512_set1_ps(ray_y[1]);
-  const __m512 ry_d = _mm512_set1_ps(ray_y[2]);
-  // point(x, y, d) = (ray_x[x] d, ray_y[y] d, d).
-  const avx512::Points16 l{_mm512_mul_ps(rx_l, dl), _mm512_mul_ps(ry_m, dl), dl, zero};
-  const avx512::Points16 r{_mm512_mul_ps(rx_r, dr), _mm512_mul_ps(ry_m, dr), dr, zero};
-  const avx512::Points16 u{_mm512_mul_ps(rx_m, du), _mm512_mul_ps(ry_u, du), du, zero};
-  const avx512::Points16 d{_mm512_mul_ps(rx_m, dd), _mm512_mul_ps(ry_d, dd), dd, zero};
-  avx512::store16(out + x, avx512::point_map_normals(static_cast<__mmask16>(~hole), l, r, u, d));
-}
-
-// The even and the odd ones of 32 consecutive Float4s.
-void load_pairs(const Float4* p, avx512::Points16& even, avx512::Points16& odd) {
-  const avx512::Points16 a = avx512::load16(p), b = avx512::load16(p + 16);
-  const __m512i e = _mm512_set_epi32(30, 28, 26, 24, 22, 20, 18, 16, 14, 12, 10, 8, 6, 4, 2, 0);
-  const __m512i o = _mm512_add_epi32(e, _mm512_set1_epi32(1));
-  even = {_mm512_permutex2var_ps(a.x, e, b.x), _mm512_permutex2var_ps(a.y, e, b.y),
-          _mm512_permutex2var_ps(a.z, e, b.z), _mm512_permutex2var_ps(a.w, e, b.w)};
-  odd = {_mm512_permutex2var_ps(a.x, o, b.x), _mm512_permutex2var_ps(a.y, o, b.y),
-         _mm512_permutex2var_ps(a.z, o, b.z), _mm512_permutex2var_ps(a.w, o, b.w)};
-}
-
-// downsample_with_holes' pixels x .. x + 15 of an output row, one per lane with the scalar
-// loop's operations.
-void downsample_with_holes16(const Float4* top, const Float4* bottom, bool renormalize, int x,
-                             Float4* out) {
-  avx512::Points16 s[4];
-  load_pairs(top + 2 * x, s[0], s[1]);
-  load_pairs(bottom + 2 * x, s[2], s[3]);
-  const __m512 zero = _mm512_setzero_ps(), four = _mm512_set1_ps(4.0f);
-  __mmask16 hole = 0;
-  for (const avx512::Points16& c : s) hole |= _mm512_cmp_ps_mask(c.w, zero, _CMP_LE_OQ);
-  auto mean = [&](__m512 avx512::Points16::*c) {
-    return _mm512_div_ps(
-        _mm512_add_ps(_mm512_add_ps(_mm512_add_ps(s[0].*c, s[1].*c), s[2].*c), s[3].*c), four);
-  };
-  avx512::Points16 m{mean(&avx512::Points16::x), mean(&avx512::Points16::y),
-                     mean(&avx512::Points16::z), _mm512_set1_ps(1.0f)};
-  if (renormalize) {
-    const __m512 len = _mm512_sqrt_ps(_mm512_add_ps(
-        _mm512_add_ps(_mm512_mul_ps(m.x, m.x), _mm512_mul_ps(m.y, m.y)), _mm512_mul_ps(m.z, m.z)));
-    hole |= _mm512_cmp_ps_mask(len, zero, _CMP_LE_OQ);
-    m.x = _mm512_div_ps(m.x, len);
-    m.y = _mm512_div_ps(m.y, len);
-    m.z = _mm512_div_ps(m.z, len);
-  }
-  const __mmask16 keep = static_cast<__mmask16>(~hole);
-  avx512::store16(out + x, {_mm512_maskz_mov_ps(keep, m.x), _mm512_maskz_mov_ps(keep, m.y),
-                            _mm512_maskz_mov_ps(keep, m.z), _mm512_maskz_mov_ps(keep, m.w)});
-}
-#endif
-
 }  // namespace
 
 void downsample_depth(const DepthImage& depth_m, DepthImage& out, float max_spread_m) {
   ensure_size(out, depth_m.width() / 2, depth_m.height() / 2);
+  const bool scalar = simd_use_scalar();
   tbb::parallel_for(
       rows_of(0, out.height(), out.width()), [&](const tbb::blocked_range<int>& rows) {
         for (int y = rows.begin(); y < rows.end(); ++y) {
           const float* top = &depth_m.at(0, 2 * y);
           const float* bottom = &depth_m.at(0, 2 * y + 1);
-          for (int x = 0; x < out.width(); ++x) {
+          float* row = &out.at(0, y);
+          const int x0 = scalar ? 0
+                                : HWY_DYNAMIC_DISPATCH(DownsampleDepthRowLanes)(
+                                      top, bottom, max_spread_m, out.width(), row);
+          for (int x = x0; x < out.width(); ++x) {
             const float v[4] = {top[2 * x], top[2 * x + 1], bottom[2 * x], bottom[2 * x + 1]};
             float lo = 1e30f;
             for (float d : v)
@@ -116,7 +175,7 @@ void downsample_depth(const DepthImage& depth_m, DepthImage& out, float max_spre
                 sum += d;
                 ++n;
               }
-            out.at(x, y) = n > 0 ? sum / static_cast<float>(n) : 0.f;
+            row[x] = n > 0 ? sum / static_cast<float>(n) : 0.f;
           }
         }
       });
@@ -136,6 +195,7 @@ void depth_normals(const DepthImage& depth_m, const PinholeIntrinsics& K, Image<
   for (int x = 0; x < w; ++x) ray_x[x] = (static_cast<float>(x) - K.cx) / K.fx;
   for (int y = 0; y < h; ++y) ray_y[y] = (static_cast<float>(y) - K.cy) / K.fy;
   auto point = [&](int x, int y, float d) { return kf_f3(ray_x[x] * d, ray_y[y] * d, d); };
+  const bool scalar = simd_use_scalar();
   tbb::parallel_for(rows_of(0, h, w), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y) {
       Float4* row = &out.at(0, y);
@@ -148,12 +208,10 @@ void depth_normals(const DepthImage& depth_m, const PinholeIntrinsics& K, Image<
       const float* down = &depth_m.at(0, y + 1);
       row[0] = Float4{};
       row[w - 1] = Float4{};
-      int x0 = 1;
-#if KF_PYRAMID_AVX512
       const float ray_y3[3] = {ray_y[y - 1], ray_y[y], ray_y[y + 1]};
-      for (; x0 + 16 <= w - 1; x0 += 16)
-        depth_normals16(up, mid, down, ray_x.data(), ray_y3, x0, row);
-#endif
+      const int x0 = scalar ? 1
+                            : HWY_DYNAMIC_DISPATCH(DepthNormalsRowLanes)(
+                                  up, mid, down, ray_x.data(), ray_y3, w, row);
       for (int x = x0; x < w - 1; ++x) {
         row[x] = Float4{};
         if (mid[x] <= 0 || mid[x - 1] <= 0 || mid[x + 1] <= 0 || up[x] <= 0 || down[x] <= 0)
@@ -187,17 +245,16 @@ void build_depth_pyramid(const DepthImage& depth_m, const PinholeIntrinsics& K, 
 
 void downsample_with_holes(const Image<Float4>& map, bool renormalize, Image<Float4>& out) {
   ensure_size(out, map.width() / 2, map.height() / 2);
+  const bool scalar = simd_use_scalar();
   tbb::parallel_for(
       rows_of(0, out.height(), out.width()), [&](const tbb::blocked_range<int>& rows) {
         for (int y = rows.begin(); y < rows.end(); ++y) {
           const Float4* top = &map.at(0, 2 * y);
           const Float4* bottom = &map.at(0, 2 * y + 1);
           Float4* row = &out.at(0, y);
-          int x0 = 0;
-#if KF_PYRAMID_AVX512
-          for (; x0 + 16 <= out.width(); x0 += 16)
-            downsample_with_holes16(top, bottom, renormalize, x0, row);
-#endif
+          const int x0 = scalar ? 0
+                                : HWY_DYNAMIC_DISPATCH(DownsampleWithHolesRowLanes)(
+                                      top, bottom, renormalize, out.width(), row);
           for (int x = x0; x < out.width(); ++x) {
             row[x] = Float4{};
             const Float4 s[4] = {top[2 * x], top[2 * x + 1], bottom[2 * x], bottom[2 * x + 1]};
@@ -225,3 +282,5 @@ Image<Float4> downsample_with_holes(const Image<Float4>& map, bool renormalize) 
 }
 
 }  // namespace kf
+
+#endif  // HWY_ONCE

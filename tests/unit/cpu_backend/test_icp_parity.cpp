@@ -1,14 +1,22 @@
-// The CPU ICP reduction: its point terms against shared/icp.h's kf_icp_point_term (bit for
-// bit, every pixel, every knob), and its normal equations against a one-term-at-a-time sum in
-// double (to double rounding).
+// The CPU ICP reduction on every SIMD target this machine runs: its point terms against
+// shared/icp.h's kf_icp_point_term (bit for bit, every pixel, every knob), its normal equations
+// against a one-term-at-a-time sum in double (to double rounding), and the same bits of the
+// normal equations on every target and the scalar reference (so the same trajectories).
 #include <gtest/gtest.h>
+
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cstring>
 
 #include "fr1_fixture.hpp"
 #include "knobfusion/backend/cpu/cpu_icp_backend.hpp"
+#include "knobfusion/backend/cpu/cpu_icp_sums.hpp"
 #include "knobfusion/backend/cpu/cpu_icp_terms.hpp"
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
 #include "knobfusion/tracking/depth_pyramid.hpp"
 #include "reference_loops.hpp"
+#include "simd_targets.hpp"
 
 namespace kf {
 namespace {
@@ -74,9 +82,28 @@ bool same_bits(float a, float b) {
   return std::memcmp(&a, &b, sizeof(float)) == 0;
 }
 
-TEST(IcpParity, PointTermsMatchTheSharedFunctionBitForBit) {
+bool same_bits(const NormalEquations& a, const NormalEquations& b) {
+  return std::memcmp(a.H.data(), b.H.data(), sizeof(double) * 36) == 0 &&
+         std::memcmp(a.g.data(), b.g.data(), sizeof(double) * 6) == 0 &&
+         std::memcmp(&a.weighted_sq_residual, &b.weighted_sq_residual, sizeof(double)) == 0 &&
+         std::memcmp(&a.sq_residual, &b.sq_residual, sizeof(double)) == 0 && a.count == b.count;
+}
+
+// Built once: the fusion and ray cast behind it are the slow part.
+const IcpCase& icp_case() {
+  static const IcpCase c;
+  return c;
+}
+
+// Each test once per lane target.
+class IcpParity : public ::testing::TestWithParam<SimdTarget> {
+ protected:
+  test::ScopedSimdTarget target_{GetParam()};
+};
+
+TEST_P(IcpParity, PointTermsMatchTheSharedFunctionBitForBit) {
   KF_REQUIRE_FR1(test::fr1_frames());
-  const IcpCase c;
+  const IcpCase& c = icp_case();
   const IcpLevelData level = c.level();
   for (const IcpPassSettings& pass : all_passes()) {
     const IcpTermContext context(level, c.T_W_C, pass);
@@ -101,9 +128,9 @@ TEST(IcpParity, PointTermsMatchTheSharedFunctionBitForBit) {
   }
 }
 
-TEST(IcpParity, NormalEquationsMatchAOneTermAtATimeSum) {
+TEST_P(IcpParity, NormalEquationsMatchAOneTermAtATimeSum) {
   KF_REQUIRE_FR1(test::fr1_frames());
-  const IcpCase c;
+  const IcpCase& c = icp_case();
   const IcpLevelData level = c.level();
   CpuIcpBackend backend;
   for (const IcpPassSettings& pass : all_passes()) {
@@ -136,6 +163,65 @@ TEST(IcpParity, NormalEquationsMatchAOneTermAtATimeSum) {
     EXPECT_NEAR(eq.sq_residual, sq, 1e-10 * sq);
   }
 }
+
+// The lane sums of a row against the scalar partial-by-partial loop: the same bits, for rows of
+// every length around the lane and partial counts.
+TEST_P(IcpParity, RowSumsAreTheScalarSumsBitForBit) {
+  KF_REQUIRE_FR1(test::fr1_frames());
+  const IcpCase& c = icp_case();
+  const IcpLevelData level = c.level();
+  const IcpPassSettings pass = all_passes()[1];
+  const IcpTermContext context(level, c.T_W_C, pass);
+  IcpSums lanes, scalar;
+  IcpRowTerms row;
+  for (int y = 0; y < level.depth_m->height(); ++y) {
+    context.row_terms_scalar(y, row);
+    // Also shorter rows: the first y % 37 terms, zero-padded.
+    if (y % 3 == 0) {
+      const int keep = std::min(row.count, y % 37);
+      for (int k = keep; k < row.count; ++k) {
+        for (auto& j : row.J) j[k] = 0.f;
+        row.r[k] = row.w[k] = 0.f;
+      }
+      row.count = keep;
+    }
+    lanes.add_row(row);
+    scalar.add_row_scalar(row);
+  }
+  ASSERT_GT(scalar.count, 20000);
+  EXPECT_EQ(std::memcmp(lanes.partial, scalar.partial, sizeof(lanes.partial)), 0);
+  EXPECT_TRUE(same_bits(lanes.equations(), scalar.equations()));
+}
+
+// The whole reduction: the same bits on this target as on the scalar reference, for every pass,
+// with the default thread count and with one thread.
+TEST_P(IcpParity, NormalEquationsAreTheScalarOnesBitForBit) {
+  KF_REQUIRE_FR1(test::fr1_frames());
+  const IcpCase& c = icp_case();
+  const IcpLevelData level = c.level();
+  CpuIcpBackend backend;
+  for (const IcpPassSettings& pass : all_passes()) {
+    NormalEquations eq, one_thread, reference;
+    {
+      const test::ScopedSimdTarget target{GetParam()};  // (a scope's end selects "auto")
+      eq = backend.compute(level, c.T_W_C, pass);
+      const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+      one_thread = backend.compute(level, c.T_W_C, pass);
+    }
+    {
+      const test::ScopedSimdTarget scalar{SimdTarget::kScalar};
+      reference = backend.compute(level, c.T_W_C, pass);
+    }
+    ASSERT_GT(eq.count, 20000);
+    EXPECT_TRUE(same_bits(eq, reference))
+        << "points " << pass.params.interpolate_points << " normals "
+        << pass.params.interpolate_normals << " cos " << pass.params.min_normal_cos;
+    EXPECT_TRUE(same_bits(eq, one_thread));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Simd, IcpParity, ::testing::ValuesIn(test::lane_simd_targets()),
+                         test::SimdTargetParamName);
 
 }  // namespace
 }  // namespace kf

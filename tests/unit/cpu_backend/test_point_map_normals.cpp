@@ -1,5 +1,6 @@
-// compute_point_map_normals (vector lanes and the scalar rest) against the plain loop over
-// shared/raycast.h's kf_point_map_normal: the same bits at every pixel, for every image size.
+// compute_point_map_normals (Highway lanes and the scalar rest, on every SIMD target this
+// machine runs, and the scalar reference form) against the plain loop over shared/raycast.h's
+// kf_point_map_normal: the same bits at every pixel, for every image size.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 #include "fr1_fixture.hpp"
 #include "knobfusion/backend/point_map_normals.hpp"
 #include "reference_loops.hpp"
+#include "simd_targets.hpp"
 
 namespace kf {
 namespace {
@@ -29,7 +31,13 @@ Image<Float4> bumpy_points(int w, int h, unsigned seed) {
   return points;
 }
 
-TEST(PointMapNormals, SameBitsAsTheSharedFunctionForEverySize) {
+// Each test once per target, the scalar reference included.
+class PointMapNormals : public ::testing::TestWithParam<SimdTarget> {
+ protected:
+  test::ScopedSimdTarget target_{GetParam()};
+};
+
+TEST_P(PointMapNormals, SameBitsAsTheSharedFunctionForEverySize) {
   int defined = 0;
   for (int w : {1, 2, 3, 4, 16, 17, 18, 19, 33, 160, 321})
     for (int h : {1, 2, 3, 5, 9}) {
@@ -43,13 +51,16 @@ TEST(PointMapNormals, SameBitsAsTheSharedFunctionForEverySize) {
   EXPECT_GT(defined, 1000);  // the comparison covers real normals, not only zeros
 }
 
-TEST(PointMapNormals, AReusedBufferIsOverwrittenEverywhere) {
+TEST_P(PointMapNormals, AReusedBufferIsOverwrittenEverywhere) {
   RaycastResult result;
   result.points_W = bumpy_points(64, 8, 1);
   result.normals_W = Image<Float4>(64, 8, Float4{7.0f, 7.0f, 7.0f, 7.0f});  // stale values
   compute_point_map_normals(result);
   EXPECT_EQ(test::differing_pixels(result.normals_W, test::reference_normals(result.points_W)), 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Simd, PointMapNormals, ::testing::ValuesIn(supported_simd_targets()),
+                         test::SimdTargetParamName);
 
 }  // namespace
 }  // namespace kf

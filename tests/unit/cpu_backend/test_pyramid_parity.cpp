@@ -1,11 +1,15 @@
 // The depth and model pyramids (tracking/depth_pyramid.cpp) against their loops as first
-// written: the same bits on real frames, also when the output buffers are reused.
+// written: the same bits on real frames, also when the output buffers are reused, on every
+// SIMD target this machine runs and the scalar reference form.
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "fr1_fixture.hpp"
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
 #include "knobfusion/tracking/depth_pyramid.hpp"
 #include "reference_pyramid.hpp"
+#include "simd_targets.hpp"
 
 namespace kf {
 namespace {
@@ -15,7 +19,13 @@ bool same_depth(const DepthImage& a, const DepthImage& b) {
          std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
 }
 
-TEST(PyramidParity, DepthPyramidMatchesTheFirstLoops) {
+// Each test once per target, the scalar reference included.
+class PyramidParity : public ::testing::TestWithParam<SimdTarget> {
+ protected:
+  test::ScopedSimdTarget target_{GetParam()};
+};
+
+TEST_P(PyramidParity, DepthPyramidMatchesTheFirstLoops) {
   const test::Fr1Frames& f = test::fr1_frames();
   KF_REQUIRE_FR1(f);
   DepthPyramid pyramid;  // reused across frames, as the pipeline does
@@ -37,7 +47,7 @@ TEST(PyramidParity, DepthPyramidMatchesTheFirstLoops) {
   }
 }
 
-TEST(PyramidParity, ModelPyramidMatchesTheFirstLoop) {
+TEST_P(PyramidParity, ModelPyramidMatchesTheFirstLoop) {
   const test::Fr1Frames& f = test::fr1_frames();
   KF_REQUIRE_FR1(f);
   CpuMapBackend backend{MapConfig{}};
@@ -60,6 +70,44 @@ TEST(PyramidParity, ModelPyramidMatchesTheFirstLoop) {
   }
   EXPECT_GT(valid, 5000);
 }
+
+// Sizes around every lane count (the lanes, then the scalar rest of each row) on random depth
+// with holes and depth jumps, and maps with holes.
+TEST_P(PyramidParity, EverySizeMatchesTheFirstLoops) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> depth(0.5f, 0.56f);
+  std::uniform_int_distribution<int> kind(0, 9);
+  PinholeIntrinsics K;
+  K.fx = K.fy = 300.f;
+  for (int w : {2, 3, 6, 9, 17, 34, 40, 66, 99})
+    for (int h : {2, 3, 6}) {
+      K.width = w;
+      K.height = h;
+      K.cx = 0.5f * w;
+      K.cy = 0.5f * h;
+      DepthImage d(w, h, 0.f);
+      Image<Float4> map(w, h, Float4{});
+      for (float& v : d.pixels()) {
+        const int k = kind(rng);
+        v = k == 0 ? 0.f : (k == 1 ? 2.0f : depth(rng));
+      }
+      for (Float4& p : map.pixels())
+        if (kind(rng) != 0) p = Float4{depth(rng) - 0.5f, depth(rng), depth(rng), 1.f};
+      DepthImage half;
+      downsample_depth(d, half, 0.03f);
+      EXPECT_TRUE(same_depth(half, test::reference_downsample_depth(d, 0.03f))) << w << "x" << h;
+      EXPECT_EQ(test::differing_pixels(depth_normals(d, K), test::reference_depth_normals(d, K)), 0)
+          << w << "x" << h;
+      for (bool renormalize : {false, true})
+        EXPECT_EQ(test::differing_pixels(downsample_with_holes(map, renormalize),
+                                         test::reference_downsample_with_holes(map, renormalize)),
+                  0)
+            << w << "x" << h;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Simd, PyramidParity, ::testing::ValuesIn(supported_simd_targets()),
+                         test::SimdTargetParamName);
 
 }  // namespace
 }  // namespace kf

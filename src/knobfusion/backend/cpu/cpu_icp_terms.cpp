@@ -1,21 +1,247 @@
+// The ICP point terms of a row (cpu_icp_terms.hpp): shared/icp.h's kf_icp_point_term, in
+// Highway lanes for any lane count (each lane does that function's float operations in the same
+// order: explicit Mul then Add, no fused multiply-add, exact Div and Sqrt, the scalar's
+// comparisons with their NaN outcomes), or pixel by pixel through the function itself.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "knobfusion/backend/cpu/cpu_icp_terms.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+#include <hwy/highway.h>
+
+#include <cstring>
+
 #include "knobfusion/backend/cpu/cpu_icp_terms.hpp"
 
-#include "knobfusion/backend/shared_conversions.hpp"
-#include "knobfusion/shared/icp.h"
+HWY_BEFORE_NAMESPACE();
+namespace kf::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
 
-#if defined(__AVX512F__)
-#define KF_ICP_AVX512 1
-// GCC 12's _mm512_undefined_* initialise a variable from itself (a -Wuninitialized false
-// positive wherever those intrinsics are inlined).
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#include <immintrin.h>
+namespace {
+
+using DF = hn::ScalableTag<float>;
+using DI = hn::RebindToSigned<DF>;
+using VF = hn::Vec<DF>;
+using VI = hn::Vec<DI>;
+using MF = hn::Mask<DF>;
+
+struct V3 {
+  VF x, y, z;
+};
+
+// kf_pose_apply (translate) or kf_pose_rotate, row by row in the scalar's order.
+HWY_INLINE V3 apply(const kf_pose& T, const V3& p, bool translate) {
+  const DF d;
+  const auto row = [&](int r) {
+    VF s = hn::Add(hn::Mul(hn::Set(d, T.m[4 * r]), p.x), hn::Mul(hn::Set(d, T.m[4 * r + 1]), p.y));
+    s = hn::Add(s, hn::Mul(hn::Set(d, T.m[4 * r + 2]), p.z));
+    return translate ? hn::Add(s, hn::Set(d, T.m[4 * r + 3])) : s;
+  };
+  return {row(0), row(1), row(2)};
+}
+
+// kf_dot3.
+HWY_INLINE VF dot(const V3& a, const V3& b) {
+  return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z));
+}
+
+struct F4 {
+  VF x, y, z, w;
+};
+
+// The kf_float4s map[index], one per lane. Every index must be in the map: the caller zeroes
+// those of inactive lanes (Highway 1.0 has no masked gather), whose values are then ignored.
+HWY_INLINE F4 load_float4(const kf_float4* map, VI index) {
+  const DF d;
+#if HWY_MAX_BYTES == 16
+  // Four lanes: four 128-bit loads and a 4x4 transpose beat any gather.
+  alignas(16) int32_t at[4];
+  hn::Store(index, DI(), at);
+  const VF a = hn::LoadU(d, &map[at[0]].x), b = hn::LoadU(d, &map[at[1]].x);
+  const VF c = hn::LoadU(d, &map[at[2]].x), e = hn::LoadU(d, &map[at[3]].x);
+  const VF xy01 = hn::InterleaveLower(d, a, b), xy23 = hn::InterleaveLower(d, c, e);
+  const VF zw01 = hn::InterleaveUpper(d, a, b), zw23 = hn::InterleaveUpper(d, c, e);
+  return {hn::ConcatLowerLower(d, xy23, xy01), hn::ConcatUpperUpper(d, xy23, xy01),
+          hn::ConcatLowerLower(d, zw23, zw01), hn::ConcatUpperUpper(d, zw23, zw01)};
+#else
+  // Each float4 as two 64-bit halves (x, y) and (z, w): half the loads of one 32-bit gather per
+  // component.
+  const hn::Repartition<double, DF> dd;
+  const hn::RebindToSigned<decltype(dd)> d64;
+  const hn::Half<DI> dh;
+  const VI pairs = hn::ShiftLeft<1>(index);  // in doubles
+  const auto lo = hn::PromoteTo(d64, hn::LowerHalf(dh, pairs));
+  const auto hi = hn::PromoteTo(d64, hn::UpperHalf(dh, pairs));
+  const double* base = reinterpret_cast<const double*>(map);
+  const VF xy_lo = hn::BitCast(d, hn::GatherIndex(dd, base, lo));
+  const VF xy_hi = hn::BitCast(d, hn::GatherIndex(dd, base, hi));
+  const VF zw_lo = hn::BitCast(d, hn::GatherIndex(dd, base + 1, lo));
+  const VF zw_hi = hn::BitCast(d, hn::GatherIndex(dd, base + 1, hi));
+  // Even floats are x (z), odd ones y (w); lanes of the low half first.
+  return {hn::ConcatEven(d, xy_hi, xy_lo), hn::ConcatOdd(d, xy_hi, xy_lo),
+          hn::ConcatEven(d, zw_hi, zw_lo), hn::ConcatOdd(d, zw_hi, zw_lo)};
+#endif
+}
+
+// kf_sample_bilinear / kf_sample_nearest for the lanes of *keep; lanes without a sample (a
+// corner with w <= 0) leave *keep.
+HWY_INLINE V3 sample(MF* keep, const kf_float4* map, int width, VF u, VF v, bool bilinear) {
+  const DF d;
+  const DI di;
+  const VF zero = hn::Zero(d);
+  const VI w = hn::Set(di, width);
+  const auto valid = [&](VI i) { return hn::IfThenElseZero(hn::RebindMask(di, *keep), i); };
+  if (!bilinear) {
+    const VF half = hn::Set(d, 0.5f);
+    const VI i = hn::Add(hn::ConvertTo(di, hn::Add(u, half)),
+                         hn::Mul(hn::ConvertTo(di, hn::Add(v, half)), w));
+    const F4 s = load_float4(map, valid(i));
+    *keep = hn::AndNot(hn::Le(s.w, zero), *keep);  // `w <= 0` fails; a NaN w passes
+    return {s.x, s.y, s.z};
+  }
+  const VI x0 = hn::ConvertTo(di, hn::Floor(u)), y0 = hn::ConvertTo(di, hn::Floor(v));
+  const VF ax = hn::Sub(u, hn::ConvertTo(d, x0)), ay = hn::Sub(v, hn::ConvertTo(d, y0));
+  const VI ia = valid(hn::Add(x0, hn::Mul(y0, w)));
+  const VI ic = hn::Add(ia, w), one_i = hn::Set(di, 1);
+  const F4 corner[4] = {load_float4(map, ia), load_float4(map, hn::Add(ia, one_i)),
+                        load_float4(map, ic), load_float4(map, hn::Add(ic, one_i))};
+  for (const F4& c : corner) *keep = hn::AndNot(hn::Le(c.w, zero), *keep);
+  const VF one = hn::Set(d, 1.0f);
+  const VF bx = hn::Sub(one, ax), by = hn::Sub(one, ay);
+  const VF weight[4] = {hn::Mul(bx, by), hn::Mul(ax, by), hn::Mul(bx, ay), hn::Mul(ax, ay)};
+  const auto blend = [&](VF F4::*c) {
+    VF s = hn::Mul(weight[0], corner[0].*c);
+    for (int k = 1; k < 4; ++k) s = hn::Add(s, hn::Mul(weight[k], corner[k].*c));
+    return s;
+  };
+  return {blend(&F4::x), blend(&F4::y), blend(&F4::z)};
+}
+
+}  // namespace
+
+// The accepted terms of row y into out (out.count of them; out has room for the row and its
+// padding). The point weights (kf_icp_point_weight) are folded in afterwards, term by term.
+void RowTermsLanes(const IcpTermInputs& in, int y, IcpRowTerms& out) {
+  const DF d;
+  const DI di;
+  const int n = static_cast<int>(hn::Lanes(d));
+  const int width = in.width;
+  const kf_icp_params& params = in.params;
+  const float* d_row = in.depth + static_cast<std::size_t>(y) * width;
+  const kf_float4* n_row = in.normals_C != nullptr && params.min_normal_cos > -1.5f
+                               ? in.normals_C + static_cast<std::size_t>(y) * width
+                               : nullptr;
+  const VF zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  const VF ray_y = hn::Set(d, (static_cast<float>(y) - in.K.cy) / in.K.fy);
+  const VF max_u = hn::Set(d, static_cast<float>(in.K_V.width - 2));
+  const VF max_v = hn::Set(d, static_cast<float>(in.K_V.height - 2));
+  // The row's last, partial vector is read from copies padded with holes (depth 0).
+  alignas(HWY_MAX_BYTES) float tail_d[HWY_MAX_BYTES / sizeof(float)];
+  alignas(HWY_MAX_BYTES) float tail_ray[HWY_MAX_BYTES / sizeof(float)];
+  alignas(HWY_MAX_BYTES) kf_float4 tail_n[HWY_MAX_BYTES / sizeof(float)];
+  out.count = 0;
+  for (int x0 = 0; x0 < width; x0 += n) {
+    const float* dp = d_row + x0;
+    const float* rp = in.ray_x + x0;
+    const kf_float4* np = n_row != nullptr ? n_row + x0 : nullptr;
+    if (width - x0 < n) {
+      const std::size_t m = static_cast<std::size_t>(width - x0);
+      std::memset(tail_d, 0, sizeof(tail_d));
+      std::memset(tail_ray, 0, sizeof(tail_ray));
+      std::memcpy(tail_d, dp, m * sizeof(float));
+      std::memcpy(tail_ray, rp, m * sizeof(float));
+      dp = tail_d;
+      rp = tail_ray;
+      if (np != nullptr) {
+        std::memset(tail_n, 0, sizeof(tail_n));
+        std::memcpy(tail_n, np, m * sizeof(kf_float4));
+        np = tail_n;
+      }
+    }
+    const VF depth = hn::LoadU(d, dp);
+    MF keep = hn::Gt(depth, zero);  // !(d > 0) has no reading
+    if (hn::AllFalse(d, keep)) continue;
+    // = kf_backproject, its divisions done once per column and row.
+    const V3 p_C{hn::Mul(hn::LoadU(d, rp), depth), hn::Mul(ray_y, depth), depth};
+    // kf_icp_point_term, lane by lane.
+    const V3 p_W = apply(in.T_W_C, p_C, true);
+    const V3 p_V = apply(in.T_V_W, p_W, true);
+    keep = hn::AndNot(hn::Le(p_V.z, zero), keep);  // kf_project: z <= 0 fails
+    const VF inv_z = hn::Div(one, p_V.z);
+    const VF u =
+        hn::Add(hn::Mul(hn::Mul(hn::Set(d, in.K_V.fx), p_V.x), inv_z), hn::Set(d, in.K_V.cx));
+    const VF v =
+        hn::Add(hn::Mul(hn::Mul(hn::Set(d, in.K_V.fy), p_V.y), inv_z), hn::Set(d, in.K_V.cy));
+    // The 2x2 footprint inside the map (ordered compares: a NaN fails, before it is an index).
+    keep = hn::And(keep, hn::And(hn::And(hn::Ge(u, zero), hn::Ge(v, zero)),
+                                 hn::And(hn::Le(u, max_u), hn::Le(v, max_v))));
+    if (hn::AllFalse(d, keep)) continue;
+    const V3 q_W =
+        sample(&keep, in.model_points_W, in.K_V.width, u, v, params.interpolate_points != 0);
+    V3 n_W = sample(&keep, in.model_normals_W, in.K_V.width, u, v, params.interpolate_normals != 0);
+    if (params.interpolate_normals) {  // kf_normalize3
+      const VF len = hn::Sqrt(dot(n_W, n_W));
+      const MF positive = hn::Gt(len, zero);
+      const VF inv = hn::Div(one, len);
+      n_W = {hn::IfThenElse(positive, hn::Mul(n_W.x, inv), n_W.x),
+             hn::IfThenElse(positive, hn::Mul(n_W.y, inv), n_W.y),
+             hn::IfThenElse(positive, hn::Mul(n_W.z, inv), n_W.z)};
+    }
+    const V3 diff{hn::Sub(p_W.x, q_W.x), hn::Sub(p_W.y, q_W.y), hn::Sub(p_W.z, q_W.z)};
+    // `> threshold` fails; a NaN distance passes, as in the scalar.
+    keep = hn::AndNot(hn::Gt(dot(diff, diff), hn::Set(d, params.dist_sq_threshold_m2)), keep);
+    if (np != nullptr) {  // the normal gate, where the depth normal is known (w > 0)
+      F4 nc;
+      hn::LoadInterleaved4(d, &np->x, nc.x, nc.y, nc.z, nc.w);
+      const MF has = hn::And(keep, hn::Gt(nc.w, zero));
+      const VF cos = dot(apply(in.T_W_C, V3{nc.x, nc.y, nc.z}, false), n_W);
+      keep = hn::AndNot(hn::And(has, hn::Lt(cos, hn::Set(d, params.min_normal_cos))), keep);
+    }
+    if (hn::AllFalse(d, keep)) continue;
+    // n_C = R^T n_W (the rows of R are the columns of R^T), J = [n_C, p_C x n_C],
+    // r = n_W . diff.
+    const float* m = in.T_W_C.m;
+    const auto column = [&](int c) {
+      return hn::Add(
+          hn::Add(hn::Mul(hn::Set(d, m[c]), n_W.x), hn::Mul(hn::Set(d, m[4 + c]), n_W.y)),
+          hn::Mul(hn::Set(d, m[8 + c]), n_W.z));
+    };
+    const V3 n_Cm{column(0), column(1), column(2)};
+    const VF J[6] = {n_Cm.x,
+                     n_Cm.y,
+                     n_Cm.z,
+                     hn::Sub(hn::Mul(p_C.y, n_Cm.z), hn::Mul(p_C.z, n_Cm.y)),
+                     hn::Sub(hn::Mul(p_C.z, n_Cm.x), hn::Mul(p_C.x, n_Cm.z)),
+                     hn::Sub(hn::Mul(p_C.x, n_Cm.y), hn::Mul(p_C.y, n_Cm.x))};
+    const VF r = dot(n_W, diff);
+    VF w = one;  // kf_huber_weight: a <= delta ? 1 : delta / a
+    if (in.huber_delta_m > 0.0f) {
+      const VF delta = hn::Set(d, in.huber_delta_m), a = hn::Abs(r);
+      w = hn::IfThenElse(hn::Le(a, delta), one, hn::Div(delta, a));
+    }
+    // CompressStore may write a whole vector: the row's padding has room for it.
+    const int k = out.count;
+    hn::CompressStore(hn::Iota(di, x0), hn::RebindMask(di, keep), di, out.x.data() + k);
+    for (int i = 0; i < 6; ++i) hn::CompressStore(J[i], keep, d, out.J[i].data() + k);
+    hn::CompressStore(r, keep, d, out.r.data() + k);
+    out.count += static_cast<int>(hn::CompressStore(w, keep, d, out.w.data() + k));
+  }
+}
+
+}  // namespace kf::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 
 #include <cmath>
-#endif
+
+#include "knobfusion/backend/shared_conversions.hpp"
+#include "knobfusion/core/simd_target.hpp"
 
 namespace kf {
 
+HWY_EXPORT(RowTermsLanes);
+
 namespace {
+
 const kf_float4* as_kf(const Image<Float4>& image) {
   static_assert(sizeof(Float4) == sizeof(kf_float4));
   return reinterpret_cast<const kf_float4*>(image.data());
@@ -29,6 +255,35 @@ void pad(IcpRowTerms& out) {
     out.w[k] = 0.f;
   }
 }
+
+bool has_point_weights(const kf_icp_params& params) {
+  return params.robust_kernel != KF_ICP_ROBUST_NONE ||
+         params.depth_weight_far_m > params.depth_weight_near_m || params.noise_ref_depth_m > 0.f;
+}
+
+// The weights of kf_icp_point_weight, folded in as kf_icp_point_term does (sqrt(w) J,
+// sqrt(w) r; a match of weight 0 is dropped), term by term on the compressed terms, and the
+// Huber weight of the scaled residual, as row_terms_scalar computes it.
+void fold_point_weights(const IcpTermInputs& in, const float* d_row, IcpRowTerms& out) {
+  int kept = 0;
+  for (int k = 0; k < out.count; ++k) {
+    const float w = kf_icp_point_weight(in.params, out.r[k], d_row[out.x[k]]);
+    if (w <= 0.f) continue;
+    out.x[kept] = out.x[k];
+    if (w < 1.f) {
+      const float s = std::sqrt(w);
+      for (auto& j : out.J) j[kept] = j[k] * s;
+      out.r[kept] = out.r[k] * s;
+    } else {
+      for (auto& j : out.J) j[kept] = j[k];
+      out.r[kept] = out.r[k];
+    }
+    out.w[kept] = kf_huber_weight(out.r[kept], in.huber_delta_m);
+    ++kept;
+  }
+  out.count = kept;
+}
+
 }  // namespace
 
 void IcpRowTerms::reserve(int width) {
@@ -42,23 +297,27 @@ void IcpRowTerms::reserve(int width) {
 
 IcpTermContext::IcpTermContext(const IcpLevelData& level, const Pose& T_W_C,
                                const IcpPassSettings& settings)
-    : level_(level),
-      settings_(settings),
-      T_W_C_(to_kf_pose(T_W_C)),
-      T_V_W_(to_kf_pose(level.T_W_V.inverse())),
-      K_(to_kf_intrinsics(level.K)),
-      K_V_(to_kf_intrinsics(level.K_model)),
-      ray_x_(static_cast<std::size_t>(level.depth_m->width())) {
+    : level_(level), ray_x_(static_cast<std::size_t>(level.depth_m->width())) {
+  in_.depth = level.depth_m->data();
+  in_.normals_C = level.normals_C != nullptr ? as_kf(*level.normals_C) : nullptr;
+  in_.model_points_W = as_kf(*level.model_points_W);
+  in_.model_normals_W = as_kf(*level.model_normals_W);
+  in_.width = level.depth_m->width();
+  in_.T_W_C = to_kf_pose(T_W_C);
+  in_.T_V_W = to_kf_pose(level.T_W_V.inverse());
+  in_.K = to_kf_intrinsics(level.K);
+  in_.K_V = to_kf_intrinsics(level.K_model);
+  in_.params = settings.params;
+  in_.huber_delta_m = settings.huber_delta_m;
   for (std::size_t x = 0; x < ray_x_.size(); ++x)
-    ray_x_[x] = (static_cast<float>(x) - K_.cx) / K_.fx;
+    ray_x_[x] = (static_cast<float>(x) - in_.K.cx) / in_.K.fx;
+  in_.ray_x = ray_x_.data();
 }
 
 void IcpTermContext::row_terms_scalar(int y, IcpRowTerms& out) const {
   const DepthImage& depth = *level_.depth_m;
   out.reserve(depth.width());
   out.count = 0;
-  const kf_float4* points = as_kf(*level_.model_points_W);
-  const kf_float4* normals = as_kf(*level_.model_normals_W);
   for (int x = 0; x < depth.width(); ++x) {
     const float d = depth.at(x, y);
     if (!(d > 0.f)) continue;
@@ -68,237 +327,31 @@ void IcpTermContext::row_terms_scalar(int y, IcpRowTerms& out) const {
       n_C = kf_float4{n.x, n.y, n.z, n.w};
     }
     float J[6], r;
-    const kf_float3 p_C = kf_backproject(K_, static_cast<float>(x), static_cast<float>(y), d);
-    if (!kf_icp_point_term(p_C, n_C, T_W_C_, T_V_W_, K_V_, points, normals, settings_.params, J,
-                           &r))
+    const kf_float3 p_C = kf_backproject(in_.K, static_cast<float>(x), static_cast<float>(y), d);
+    if (!kf_icp_point_term(p_C, n_C, in_.T_W_C, in_.T_V_W, in_.K_V, in_.model_points_W,
+                           in_.model_normals_W, in_.params, J, &r))
       continue;
     const int k = out.count++;
     out.x[k] = x;
     for (int i = 0; i < 6; ++i) out.J[i][k] = J[i];
     out.r[k] = r;
-    out.w[k] = kf_huber_weight(r, settings_.huber_delta_m);
+    out.w[k] = kf_huber_weight(r, in_.huber_delta_m);
   }
   pad(out);
 }
 
-#if KF_ICP_AVX512
-
-namespace {
-
-using Mask = __mmask16;
-struct V3 {
-  __m512 x, y, z;
-};
-
-V3 apply(const kf_pose& T, const V3& p, bool translate) {
-  auto row = [&](int r) {
-    __m512 s = _mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(T.m[4 * r]), p.x),
-                             _mm512_mul_ps(_mm512_set1_ps(T.m[4 * r + 1]), p.y));
-    s = _mm512_add_ps(s, _mm512_mul_ps(_mm512_set1_ps(T.m[4 * r + 2]), p.z));
-    return translate ? _mm512_add_ps(s, _mm512_set1_ps(T.m[4 * r + 3])) : s;
-  };
-  return {row(0), row(1), row(2)};
-}
-
-__m512 dot(const V3& a, const V3& b) {
-  return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(a.x, b.x), _mm512_mul_ps(a.y, b.y)),
-                       _mm512_mul_ps(a.z, b.z));
-}
-
-// Component c of the kf_float4s at `index` (in float4s).
-__m512 gather(Mask m, const kf_float4* map, __m512i index, int c) {
-  const __m512i at = _mm512_add_epi32(_mm512_slli_epi32(index, 2), _mm512_set1_epi32(c));
-  return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), m, at, reinterpret_cast<const float*>(map),
-                                  4);
-}
-
-struct F4 {
-  __m512 v[4];  // x, y, z, w
-};
-
-// The kf_float4s at `index` for the lanes of m (zeros elsewhere), read as two 64-bit halves per
-// lane: half the loads of one 32-bit gather per component.
-F4 load_float4(Mask m, const kf_float4* map, __m512i index) {
-  const double* base = reinterpret_cast<const double*>(map);
-  const __m512i pairs = _mm512_slli_epi32(index, 1);  // in doubles
-  const __m256i lo = _mm512_castsi512_si256(pairs), hi = _mm512_extracti32x8_epi32(pairs, 1);
-  const __m256i one = _mm256_set1_epi32(1);
-  const __mmask8 m_lo = static_cast<__mmask8>(m), m_hi = static_cast<__mmask8>(m >> 8);
-  const __m512d zero = _mm512_setzero_pd();
-  const __m512 xy_lo = _mm512_castpd_ps(_mm512_mask_i32gather_pd(zero, m_lo, lo, base, 8));
-  const __m512 xy_hi = _mm512_castpd_ps(_mm512_mask_i32gather_pd(zero, m_hi, hi, base, 8));
-  const __m512 zw_lo =
-      _mm512_castpd_ps(_mm512_mask_i32gather_pd(zero, m_lo, _mm256_add_epi32(lo, one), base, 8));
-  const __m512 zw_hi =
-      _mm512_castpd_ps(_mm512_mask_i32gather_pd(zero, m_hi, _mm256_add_epi32(hi, one), base, 8));
-  // Lanes 0..7 from the low gather, 8..15 from the high one; even floats x (z), odd y (w).
-  const __m512i even = _mm512_set_epi32(30, 28, 26, 24, 22, 20, 18, 16, 14, 12, 10, 8, 6, 4, 2, 0);
-  const __m512i odd = _mm512_add_epi32(even, _mm512_set1_epi32(1));
-  return {{_mm512_permutex2var_ps(xy_lo, even, xy_hi), _mm512_permutex2var_ps(xy_lo, odd, xy_hi),
-           _mm512_permutex2var_ps(zw_lo, even, zw_hi), _mm512_permutex2var_ps(zw_lo, odd, zw_hi)}};
-}
-
-// kf_sample_bilinear / kf_sample_nearest for the lanes of *m; lanes without a sample leave *m.
-V3 sample(Mask* m, const kf_float4* map, int width, __m512 u, __m512 v, bool bilinear) {
-  const __m512 zero = _mm512_setzero_ps();
-  const __m512i w = _mm512_set1_epi32(width);
-  if (!bilinear) {
-    const __m512i i = _mm512_add_epi32(
-        _mm512_cvttps_epi32(_mm512_add_ps(u, _mm512_set1_ps(0.5f))),
-        _mm512_mullo_epi32(_mm512_cvttps_epi32(_mm512_add_ps(v, _mm512_set1_ps(0.5f))), w));
-    const F4 s = load_float4(*m, map, i);
-    *m &= _mm512_cmp_ps_mask(s.v[3], zero, _CMP_NLE_UQ);
-    return {s.v[0], s.v[1], s.v[2]};
-  }
-  const auto floor_i = [](__m512 t) {
-    return _mm512_cvttps_epi32(_mm512_roundscale_ps(t, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC));
-  };
-  const __m512i x0 = floor_i(u), y0 = floor_i(v);
-  const __m512 ax = _mm512_sub_ps(u, _mm512_cvtepi32_ps(x0));
-  const __m512 ay = _mm512_sub_ps(v, _mm512_cvtepi32_ps(y0));
-  const __m512i ia = _mm512_add_epi32(x0, _mm512_mullo_epi32(y0, w));
-  const __m512i ic = _mm512_add_epi32(ia, w), one_i = _mm512_set1_epi32(1);
-  const F4 corner[4] = {load_float4(*m, map, ia), load_float4(*m, map, _mm512_add_epi32(ia, one_i)),
-                        load_float4(*m, map, ic),
-                        load_float4(*m, map, _mm512_add_epi32(ic, one_i))};
-  for (const F4& c : corner) *m &= _mm512_cmp_ps_mask(c.v[3], zero, _CMP_NLE_UQ);
-  const __m512 one = _mm512_set1_ps(1.0f);
-  const __m512 bx = _mm512_sub_ps(one, ax), by = _mm512_sub_ps(one, ay);
-  const __m512 weight[4] = {_mm512_mul_ps(bx, by), _mm512_mul_ps(ax, by), _mm512_mul_ps(bx, ay),
-                            _mm512_mul_ps(ax, ay)};
-  __m512 out[3];
-  for (int c = 0; c < 3; ++c) {
-    __m512 s = _mm512_mul_ps(weight[0], corner[0].v[c]);
-    for (int k = 1; k < 4; ++k) s = _mm512_add_ps(s, _mm512_mul_ps(weight[k], corner[k].v[c]));
-    out[c] = s;
-  }
-  return {out[0], out[1], out[2]};
-}
-
-bool has_point_weights(const kf_icp_params& params) {
-  return params.robust_kernel != KF_ICP_ROBUST_NONE ||
-         params.depth_weight_far_m > params.depth_weight_near_m || params.noise_ref_depth_m > 0.f;
-}
-
-// The weights of kf_icp_point_weight, folded in as kf_icp_point_term does (sqrt(w) J,
-// sqrt(w) r; a match of weight 0 is dropped), lane by lane on the compressed terms so that
-// the vector path gives the scalar path's terms.
-void fold_point_weights(const kf_icp_params& params, const float* d_row, IcpRowTerms& out) {
-  int kept = 0;
-  for (int k = 0; k < out.count; ++k) {
-    const float w = kf_icp_point_weight(params, out.r[k], d_row[out.x[k]]);
-    if (w <= 0.f) continue;
-    const float s = w < 1.f ? std::sqrt(w) : 1.f;
-    out.x[kept] = out.x[k];
-    for (auto& j : out.J) j[kept] = j[k] * s;
-    out.r[kept] = out.r[k] * s;
-    out.w[kept] = out.w[k];
-    ++kept;
-  }
-  out.count = kept;
-}
-
-}  // namespace
-
 void IcpTermContext::row_terms(int y, IcpRowTerms& out) const {
-  const DepthImage& depth = *level_.depth_m;
-  const int width = depth.width();
-  out.reserve(width);
-  out.count = 0;
-  const kf_icp_params& params = settings_.params;
-  const kf_float4* points = as_kf(*level_.model_points_W);
-  const kf_float4* normals = as_kf(*level_.model_normals_W);
-  const float* d_row = &depth.at(0, y);
-  const kf_float4* n_row = level_.normals_C != nullptr
-                               ? as_kf(*level_.normals_C) + static_cast<std::size_t>(y) * width
-                               : nullptr;
-  const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f);
-  const __m512 ray_y = _mm512_set1_ps((static_cast<float>(y) - K_.cy) / K_.fy);
-  const __m512i lane = _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
-  for (int x0 = 0; x0 < width; x0 += 16) {
-    const Mask tail = width - x0 >= 16 ? Mask(0xffff) : Mask((1u << (width - x0)) - 1);
-    const __m512 d = _mm512_maskz_loadu_ps(tail, d_row + x0);
-    Mask keep = tail & _mm512_cmp_ps_mask(d, zero, _CMP_GT_OQ);
-    if (keep == 0) continue;
-    // = kf_backproject, its divisions done once per column and row.
-    const V3 p_C{_mm512_mul_ps(_mm512_maskz_loadu_ps(tail, ray_x_.data() + x0), d),
-                 _mm512_mul_ps(ray_y, d), d};
-    // kf_icp_point_term, lane by lane.
-    const V3 p_W = apply(T_W_C_, p_C, true);
-    const V3 p_V = apply(T_V_W_, p_W, true);
-    keep &= _mm512_cmp_ps_mask(p_V.z, zero, _CMP_NLE_UQ);  // kf_project: !(z <= 0)
-    const __m512 inv_z = _mm512_div_ps(one, p_V.z);
-    const __m512 u =
-        _mm512_add_ps(_mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(K_V_.fx), p_V.x), inv_z),
-                      _mm512_set1_ps(K_V_.cx));
-    const __m512 v =
-        _mm512_add_ps(_mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(K_V_.fy), p_V.y), inv_z),
-                      _mm512_set1_ps(K_V_.cy));
-    // The 2x2 footprint inside the map (a NaN fails it too, before it becomes an index).
-    keep &= _mm512_cmp_ps_mask(u, zero, _CMP_GE_OQ) & _mm512_cmp_ps_mask(v, zero, _CMP_GE_OQ) &
-            _mm512_cmp_ps_mask(u, _mm512_set1_ps(static_cast<float>(K_V_.width - 2)), _CMP_LE_OQ) &
-            _mm512_cmp_ps_mask(v, _mm512_set1_ps(static_cast<float>(K_V_.height - 2)), _CMP_LE_OQ);
-    if (keep == 0) continue;
-    const V3 q_W = sample(&keep, points, K_V_.width, u, v, params.interpolate_points != 0);
-    V3 n_W = sample(&keep, normals, K_V_.width, u, v, params.interpolate_normals != 0);
-    if (params.interpolate_normals) {  // kf_normalize3
-      const __m512 len = _mm512_sqrt_ps(dot(n_W, n_W));
-      const Mask positive = _mm512_cmp_ps_mask(len, zero, _CMP_GT_OQ);
-      const __m512 inv = _mm512_div_ps(one, len);
-      n_W = {_mm512_mask_mul_ps(n_W.x, positive, n_W.x, inv),
-             _mm512_mask_mul_ps(n_W.y, positive, n_W.y, inv),
-             _mm512_mask_mul_ps(n_W.z, positive, n_W.z, inv)};
-    }
-    const V3 diff{_mm512_sub_ps(p_W.x, q_W.x), _mm512_sub_ps(p_W.y, q_W.y),
-                  _mm512_sub_ps(p_W.z, q_W.z)};
-    keep &= _mm512_cmp_ps_mask(dot(diff, diff), _mm512_set1_ps(params.dist_sq_threshold_m2),
-                               _CMP_NGT_UQ);
-    if (n_row != nullptr && params.min_normal_cos > -1.5f) {
-      const __m512i at = _mm512_add_epi32(_mm512_set1_epi32(x0), lane);
-      const Mask has = keep & _mm512_cmp_ps_mask(gather(keep, n_row, at, 3), zero, _CMP_GT_OQ);
-      const V3 n_C{gather(has, n_row, at, 0), gather(has, n_row, at, 1), gather(has, n_row, at, 2)};
-      keep &= ~(has & _mm512_cmp_ps_mask(dot(apply(T_W_C_, n_C, false), n_W),
-                                         _mm512_set1_ps(params.min_normal_cos), _CMP_LT_OQ));
-    }
-    if (keep == 0) continue;
-    // n_C = R^T n_W, J = [n_C, p_C x n_C], r = n_W . diff.
-    const float* m = T_W_C_.m;
-    auto column = [&](int c) {
-      return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(m[c]), n_W.x),
-                                         _mm512_mul_ps(_mm512_set1_ps(m[4 + c]), n_W.y)),
-                           _mm512_mul_ps(_mm512_set1_ps(m[8 + c]), n_W.z));
-    };
-    const V3 n_Cm{column(0), column(1), column(2)};
-    const __m512 J[6] = {n_Cm.x,
-                         n_Cm.y,
-                         n_Cm.z,
-                         _mm512_sub_ps(_mm512_mul_ps(p_C.y, n_Cm.z), _mm512_mul_ps(p_C.z, n_Cm.y)),
-                         _mm512_sub_ps(_mm512_mul_ps(p_C.z, n_Cm.x), _mm512_mul_ps(p_C.x, n_Cm.z)),
-                         _mm512_sub_ps(_mm512_mul_ps(p_C.x, n_Cm.y), _mm512_mul_ps(p_C.y, n_Cm.x))};
-    const __m512 r = dot(n_W, diff);
-    __m512 w = one;  // kf_huber_weight
-    if (settings_.huber_delta_m > 0.0f) {
-      const __m512 delta = _mm512_set1_ps(settings_.huber_delta_m), a = _mm512_abs_ps(r);
-      w = _mm512_mask_div_ps(one, ~_mm512_cmp_ps_mask(a, delta, _CMP_LE_OQ), delta, a);
-    }
-    const int k = out.count;
-    _mm512_mask_compressstoreu_epi32(out.x.data() + k, keep,
-                                     _mm512_add_epi32(_mm512_set1_epi32(x0), lane));
-    for (int i = 0; i < 6; ++i) _mm512_mask_compressstoreu_ps(out.J[i].data() + k, keep, J[i]);
-    _mm512_mask_compressstoreu_ps(out.r.data() + k, keep, r);
-    _mm512_mask_compressstoreu_ps(out.w.data() + k, keep, w);
-    out.count += __builtin_popcount(keep);
+  if (simd_use_scalar()) {
+    row_terms_scalar(y, out);
+    return;
   }
-  if (has_point_weights(params)) fold_point_weights(params, d_row, out);
+  out.reserve(in_.width);
+  HWY_DYNAMIC_DISPATCH(RowTermsLanes)(in_, y, out);
+  if (has_point_weights(in_.params))
+    fold_point_weights(in_, in_.depth + static_cast<std::size_t>(y) * in_.width, out);
   pad(out);
 }
-
-#else
-
-void IcpTermContext::row_terms(int y, IcpRowTerms& out) const {
-  row_terms_scalar(y, out);
-}
-
-#endif
 
 }  // namespace kf
+
+#endif  // HWY_ONCE

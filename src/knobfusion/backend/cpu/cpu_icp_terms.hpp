@@ -1,18 +1,21 @@
 #pragma once
 // The ICP point terms of one row of a pyramid level: for every pixel with a reading, shared/
-// icp.h's kf_icp_point_term (and the Huber weight). With AVX-512, 16 pixels at a time, each
-// lane doing exactly that function's float operations in the same order (tests/unit/
-// cpu_backend compares every term with the shared function, bit for bit); else the shared
+// icp.h's kf_icp_point_term (and the Huber weight). A row at a time in Highway lanes (any lane
+// count, the target chosen at run time: core/simd_target.hpp), each lane doing exactly that
+// function's float operations in the same order (tests/unit/cpu_backend compares every term
+// with the shared function, bit for bit, on every target); for KF_SIMD=scalar the shared
 // function itself, pixel by pixel.
 #include <vector>
 
 #include "knobfusion/backend/icp_backend.hpp"
+#include "knobfusion/shared/icp.h"
 #include "knobfusion/shared/types.h"
 
 namespace kf {
 
 // The accepted terms of one row, structure of arrays: pixel x, Jacobian, residual, weight.
-// After a row, the arrays hold `count` terms followed by at least kIcpTermPadding zeros.
+// After a row, the arrays hold `count` terms followed by at least kIcpTermPadding zeros (the
+// reduction reads whole groups of kIcpTermPadding terms).
 inline constexpr int kIcpTermPadding = 16;
 
 struct IcpRowTerms {
@@ -23,23 +26,35 @@ struct IcpRowTerms {
   void reserve(int width);  // room for a row of `width` pixels and the padding
 };
 
-// What every row of a level shares: the level, the poses as shared/ structs, per-column rays.
+// What every row of a level shares, as the lane code reads it: the level's images, the poses
+// and intrinsics as shared/ structs, per-column rays.
+struct IcpTermInputs {
+  const float* depth = nullptr;          // the level's depth, row-major
+  const kf_float4* normals_C = nullptr;  // its camera-frame normals, or null
+  const kf_float4* model_points_W = nullptr;
+  const kf_float4* model_normals_W = nullptr;
+  int width = 0;
+  kf_pose T_W_C, T_V_W;
+  kf_intrinsics K, K_V;
+  kf_icp_params params;
+  float huber_delta_m = 0.f;
+  const float* ray_x = nullptr;  // kf_backproject's (x - cx) / fx per column
+};
+
 class IcpTermContext {
  public:
   IcpTermContext(const IcpLevelData& level, const Pose& T_W_C, const IcpPassSettings& settings);
 
-  // Fills `out` with the accepted terms of row y (out.count of them), zero-padded.
+  // Fills `out` with the accepted terms of row y (out.count of them), zero-padded: the lane
+  // code, or row_terms_scalar for KF_SIMD=scalar.
   void row_terms(int y, IcpRowTerms& out) const;
-  // The same, one pixel at a time through the shared function (the reference, and the path
-  // of builds without AVX-512).
+  // The same, one pixel at a time through the shared function (the reference).
   void row_terms_scalar(int y, IcpRowTerms& out) const;
 
  private:
   const IcpLevelData& level_;
-  IcpPassSettings settings_;
-  kf_pose T_W_C_, T_V_W_;
-  kf_intrinsics K_, K_V_;
-  std::vector<float> ray_x_;  // kf_backproject's (x - cx) / fx per column
+  std::vector<float> ray_x_;
+  IcpTermInputs in_;
 };
 
 }  // namespace kf
