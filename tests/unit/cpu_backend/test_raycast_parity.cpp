@@ -1,4 +1,5 @@
-// The optimised ray march (backend/cpu/cpu_ray_march.hpp) against shared/raycast.h's
+// The optimised ray march (backend/cpu/cpu_ray_march.hpp, and the lane march of
+// cpu_ray_batch.hpp on every SIMD target this machine runs) against shared/raycast.h's
 // kf_cast_ray on the map's own table: every pixel's bits must agree, for every knob.
 #include <gtest/gtest.h>
 
@@ -11,11 +12,21 @@
 #include "knobfusion/backend/cpu/cpu_ray_batch.hpp"
 #include "knobfusion/backend/shared_conversions.hpp"
 #include "reference_loops.hpp"
+#include "simd_targets.hpp"
 
 namespace kf {
 namespace {
 
 using test::differing_pixels;
+
+// Each test once per SIMD target: the lane march and lane ray set-up of each lane target, and
+// the scalar target's march_rays_scalar / queue_rays_scalar (the reference the lanes equal).
+class RaycastParity : public ::testing::TestWithParam<SimdTarget> {
+ protected:
+  test::ScopedSimdTarget target_{GetParam()};
+};
+// The lane ray set-up of each lane target against queue_rays_scalar.
+class RaySetup : public RaycastParity {};
 
 // A backend with the fr1/xyz fixture frames fused (reference fusion, so that this test does not
 // depend on the optimised fusion).
@@ -62,7 +73,7 @@ void expect_same_as_reference(CpuMapBackend& backend, const PinholeIntrinsics& K
   EXPECT_EQ(differing_pixels(result.normals_W, test::reference_normals(expected)), 0);
 }
 
-TEST(RaycastParity, Fr1EveryKnobMatchesKfCastRay) {
+TEST_P(RaycastParity, Fr1EveryKnobMatchesKfCastRay) {
   const test::Fr1Frames& f = test::fr1_frames();
   KF_REQUIRE_FR1(f);
   CpuMapBackend& backend = fr1_map();
@@ -72,7 +83,7 @@ TEST(RaycastParity, Fr1EveryKnobMatchesKfCastRay) {
     expect_same_as_reference(backend, f.K, f.T_W_C[i], s, f.K.width * f.K.height / 2);
 }
 
-TEST(RaycastParity, Fr1DefaultKnobsOverSeveralViews) {
+TEST_P(RaycastParity, Fr1DefaultKnobsOverSeveralViews) {
   const test::Fr1Frames& f = test::fr1_frames();
   KF_REQUIRE_FR1(f);
   CpuMapBackend& backend = fr1_map();
@@ -120,7 +131,7 @@ struct SyntheticMap {
 
 // The analytic scene puts blocks at negative coordinates on every axis (shift and mask must
 // agree with floor division there), and the wall far behind the sphere gives long marches.
-TEST(RaycastParity, SyntheticSceneAroundTheOrigin) {
+TEST_P(RaycastParity, SyntheticSceneAroundTheOrigin) {
   SyntheticMap m;
   for (const RaycastSettings& s : all_knobs())
     expect_same_as_reference(m.backend, m.K, m.view, s, m.K.width * m.K.height / 2);
@@ -128,7 +139,7 @@ TEST(RaycastParity, SyntheticSceneAroundTheOrigin) {
 
 // With one block far away, the blocks span a box too large for CpuBlockIndex's grid: the march
 // then looks blocks up in the hash table, and must return the same bits.
-TEST(RaycastParity, SyntheticSceneWithoutTheBlockGrid) {
+TEST_P(RaycastParity, SyntheticSceneWithoutTheBlockGrid) {
   SyntheticMap m;
   int slot;
   ASSERT_EQ(m.backend.map().find_or_insert(Eigen::Vector3i(20000, 0, -20000), &slot),
@@ -154,7 +165,7 @@ TEST(RaycastParity, SyntheticSceneWithoutTheBlockGrid) {
 
 // The vector ray set-up queues the same rays, in the same order, as the scalar one, for
 // rectangles of every shape (the lanes' pixel coordinates are computed in float).
-TEST(RaySetup, VectorQueueEqualsScalarQueueForEveryRectangle) {
+TEST_P(RaySetup, VectorQueueEqualsScalarQueueForEveryRectangle) {
   const kf_map_params params = TsdfMap(SyntheticMap::small_config()).params();
   const PinholeIntrinsics K = test::test_intrinsics();
   Pose T = Pose::Identity();
@@ -186,6 +197,11 @@ TEST(RaySetup, VectorQueueEqualsScalarQueueForEveryRectangle) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Simd, RaycastParity, ::testing::ValuesIn(supported_simd_targets()),
+                         test::SimdTargetParamName);
+INSTANTIATE_TEST_SUITE_P(Simd, RaySetup, ::testing::ValuesIn(test::lane_simd_targets()),
+                         test::SimdTargetParamName);
 
 }  // namespace
 }  // namespace kf

@@ -1,16 +1,311 @@
+// The batched ray march (cpu_ray_batch.hpp): lane code written once with Google Highway,
+// compiled for every SIMD target and chosen at run time (core/simd_target.hpp), and the scalar
+// march it must equal bit for bit.
 #include "knobfusion/backend/cpu/cpu_ray_batch.hpp"
 
 #include <algorithm>
 
-#if defined(__AVX512F__) && defined(__BMI2__)
-#define KF_RAY_BATCH_AVX512 1
-// GCC 12's _mm512_undefined_* initialise a variable from itself, which -Wuninitialized
-// reports wherever those intrinsics are inlined (a known false positive).
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#include "knobfusion/backend/cpu/cpu_ray_lanes_avx512.hpp"
-#endif
+#include "knobfusion/core/simd_target.hpp"
 
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "knobfusion/backend/cpu/cpu_ray_batch.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+#include <hwy/highway.h>
+
+#include "knobfusion/backend/cpu/cpu_ray_lanes-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace kf::cpu::HWY_NAMESPACE {
+namespace {
+
+// Rays in flight: a ray's march is one long chain of dependent loads (read -> step -> next
+// position -> read); 64 independent chains keep the core busy. On AVX-512 that is four groups
+// of 16 lanes (two groups were 10-15 % slower, three 4 %, six no faster), and as many rays on
+// narrower targets.
+constexpr int kRaysInFlight = 64;
+constexpr int kLaneGroups = std::max(4, kRaysInFlight / kMaxLanes);
+
+// Lane values in memory, for the lanes that take a scalar path.
+struct Spill {
+  alignas(64) float f[3][kMaxLanes];
+  explicit Spill(const Vec3& p) {
+    for (int a = 0; a < 3; ++a) hn::Store(p.v[a], DF(), f[a]);
+  }
+};
+
+// VoxelReader::interpolated at p for the lanes of `lanes` (b / ptr: a block and its pool
+// index per lane, see interpolated_lanes); other lanes keep sdf.
+VF interpolated(M lanes, const Vec3& p, const VI b[3], VI ptr, const BlockLookup& lookup,
+                const kf_voxel* voxels, VF sdf) {
+  return hn::IfThenElse(lanes, interpolated_lanes(lanes, p, b, ptr, lookup, voxels), sdf);
+}
+
+// ray_finish for the lanes of `lanes`: writes out[pixel] = (p_W, 1).
+void finish(M lanes, Vec3 p, const Vec3& d, VF sdf, VI pixel, const BlockLookup& lookup,
+            const kf_voxel* voxels, kf_map_params params, kf_ray_knobs knobs, Float4* out) {
+  const DF df;
+  const DI di;
+  const VF mu = hn::Set(df, mu_in_voxels(params));
+  p = advance(p, d, hn::Mul(sdf, mu));
+  if (knobs.refine) {
+    VI v[3], b[3];
+    for (int a = 0; a < 3; ++a) {
+      // The block of floor(p) (trilinear) or of floor(p + 0.5) (nearest).
+      const VF at = knobs.interpolate ? p.v[a] : hn::Add(p.v[a], hn::Set(df, 0.5f));
+      v[a] = floor_to_int(at);
+      b[a] = block_of(v[a]);
+    }
+    const VI ptr = find_blocks(lanes, b, lookup);
+    if (knobs.interpolate) {
+      sdf = interpolated(lanes, p, b, ptr, lookup, voxels, sdf);
+    } else {
+      const M found = hn::And(lanes, to_f(hn::Gt(ptr, hn::Set(di, -1))));
+      sdf = gather_sdf(found, voxel_index(ptr, local_index(v)), voxels);
+    }
+    p = advance(p, d, hn::Mul(sdf, mu));
+  }
+  const VF voxel = hn::Set(df, params.voxel_size_m);
+  for (VF& c : p.v) c = hn::Mul(c, voxel);
+  const Spill p_W(p);
+  alignas(64) int32_t where[kMaxLanes];
+  hn::Store(pixel, di, where);
+  for_each_lane(lanes, [&](int l) {
+    out[where[l]] = Float4{p_W.f[0][l], p_W.f[1][l], p_W.f[2][l], 1.0f};
+  });
+}
+
+// Rays that hit, waiting for ray_finish: done a vector at a time after the march (one at a
+// time as they come, each would cost a whole vector pass).
+struct Hits {
+  std::vector<float> f[7];  // p x, y, z; dir x, y, z; sdf (voxel units)
+  std::vector<int32_t> pixel;
+  int count = 0;
+
+  // Empties the list, with room for `rays` hits and a vector of slack (compress_store writes
+  // a whole vector). The arrays keep their size between marches: allocating and
+  // clearing them for every row of tiles made BM_Raycast 4 % slower.
+  void reset(std::size_t rays) {
+    if (pixel.size() < rays + kMaxLanes) {
+      for (auto& v : f) v.resize(rays + kMaxLanes);
+      pixel.resize(rays + kMaxLanes);
+    }
+    count = 0;
+  }
+  void add(M lanes, const Vec3& p, const Vec3& d, VF sdf, VI where) {
+    const DF df;
+    for (int a = 0; a < 3; ++a) {
+      compress_store(p.v[a], lanes, df, f[a].data() + count);
+      compress_store(d.v[a], lanes, df, f[3 + a].data() + count);
+    }
+    compress_store(sdf, lanes, df, f[6].data() + count);
+    count += static_cast<int>(compress_store(where, to_i(lanes), DI(), pixel.data() + count));
+  }
+};
+
+// What every lane group of one march shares.
+struct MarchShared {
+  const RayQueue& queue;
+  const BlockLookup& lookup;
+  const kf_voxel* voxels;
+  kf_map_params params;
+  kf_ray_knobs knobs;
+  Float4* out;
+  Hits& hits;
+  int next = 0;  // the next ray of the queue to start
+};
+
+// A vector of rays in flight, one per lane.
+struct LaneGroup {
+  Vec3 p, d;  // position and direction, voxel units
+  VF t, len;  // distance marched and the march's length, voxel units
+  // Per lane, the block of its last nearest read and its pool index (-1: not allocated); the
+  // cache stays valid from one ray to the next.
+  VI cached[3], ptr, pixel;
+  VI v[3];  // the nearest voxel (look_up -> read_nearest)
+  VF nearest_sdf;
+  M active, seen, found;  // seen: kf_cast_ray's seen_positive
+
+  LaneGroup() {
+    const DF df;
+    const DI di;
+    for (int a = 0; a < 3; ++a) {
+      p.v[a] = d.v[a] = hn::Zero(df);
+      cached[a] = hn::Set(di, 0x7fffffff);
+      v[a] = hn::Zero(di);
+    }
+    t = len = nearest_sdf = hn::Zero(df);
+    ptr = hn::Set(di, -1);
+    pixel = hn::Zero(di);
+    active = seen = found = no_lanes();
+  }
+
+  // Refills free lanes from the queue. Highway 1.0.3 has no expand-load: the active lanes are
+  // compressed to the first lanes (a ray's results do not depend on its lane) and the next
+  // rays of the queue loaded into the lanes behind them, in one unaligned load per array.
+  // The block cache (cached, ptr) stays in its lanes: any block with its pool index is valid.
+  void refill(MarchShared& m) {
+    const DF df;
+    const DI di;
+    const int lanes = static_cast<int>(hn::Lanes(df));
+    const int n = static_cast<int>(m.queue.size());
+    const int kept = static_cast<int>(hn::CountTrue(df, active));
+    if (kept == lanes || m.next >= n) return;
+    const int take = std::min(lanes - kept, n - m.next);
+    const M first_kept = hn::FirstN(df, static_cast<std::size_t>(kept));
+    if (kept != 0) {
+      for (int a = 0; a < 3; ++a) {
+        p.v[a] = hn::Compress(p.v[a], active);
+        d.v[a] = hn::Compress(d.v[a], active);
+      }
+      t = hn::Compress(t, active);
+      len = hn::Compress(len, active);
+      pixel = hn::Compress(pixel, to_i(active));
+      seen = hn::And(first_kept, hn::MaskFromVec(hn::Compress(hn::VecFromMask(df, seen), active)));
+    }
+    // Lane l >= kept takes ray next + l - kept: a load at next - kept (>= 0, each kept lane
+    // holds a ray started before next); the lanes past the queue's end read its slack.
+    const std::size_t at = static_cast<std::size_t>(m.next - kept);
+    const M fill = hn::AndNot(first_kept, hn::FirstN(df, static_cast<std::size_t>(kept + take)));
+    const hn::Mask<DI> fill_i = to_i(fill);
+    const RayQueue& q = m.queue;
+    p.v[0] = hn::IfThenElse(fill, hn::LoadU(df, q.sx.data() + at), p.v[0]);
+    p.v[1] = hn::IfThenElse(fill, hn::LoadU(df, q.sy.data() + at), p.v[1]);
+    p.v[2] = hn::IfThenElse(fill, hn::LoadU(df, q.sz.data() + at), p.v[2]);
+    d.v[0] = hn::IfThenElse(fill, hn::LoadU(df, q.dx.data() + at), d.v[0]);
+    d.v[1] = hn::IfThenElse(fill, hn::LoadU(df, q.dy.data() + at), d.v[1]);
+    d.v[2] = hn::IfThenElse(fill, hn::LoadU(df, q.dz.data() + at), d.v[2]);
+    len = hn::IfThenElse(fill, hn::LoadU(df, q.length.data() + at), len);
+    pixel = hn::IfThenElse(fill_i, hn::LoadU(di, q.pixel.data() + at), pixel);
+    t = hn::IfThenZeroElse(fill, t);
+    seen = hn::AndNot(fill, seen);
+    active = hn::Or(first_kept, fill);
+    m.next += take;
+  }
+
+  // One iteration of kf_cast_ray's loop in every active lane is look_up(), read_nearest() and
+  // step(), called in that order. march_rays calls each phase for every group before the next
+  // phase, so that the groups' gathers (block look-ups, then voxels) are in flight together
+  // instead of one group's latency after the other's.
+
+  // The nearest voxel of p (VoxelReader::nearest): its block, looked up where a lane moved.
+  HWY_INLINE void look_up(MarchShared& m) {
+    const VF half = hn::Set(DF(), 0.5f);
+    VI b[3];
+    M moved = no_lanes();
+    for (int a = 0; a < 3; ++a) {
+      v[a] = floor_to_int(hn::Add(p.v[a], half));
+      b[a] = block_of(v[a]);
+      moved = hn::Or(moved, hn::And(active, hn::Not(to_f(hn::Eq(b[a], cached[a])))));
+    }
+    if (!hn::AllFalse(DF(), moved)) {
+      const hn::Mask<DI> mi = to_i(moved);
+      ptr = hn::IfThenElse(mi, find_blocks(moved, b, m.lookup), ptr);
+      for (int a = 0; a < 3; ++a) cached[a] = hn::IfThenElse(mi, b[a], cached[a]);
+    }
+  }
+
+  // Its sdf.
+  HWY_INLINE void read_nearest(MarchShared& m) {
+    found = hn::And(active, to_f(hn::Gt(ptr, hn::Set(DI(), -1))));
+    nearest_sdf = gather_sdf(found, voxel_index(ptr, local_index(v)), m.voxels);
+  }
+
+  // The rest of the iteration (march_ray's loop body).
+  HWY_INLINE void step(MarchShared& m) {
+    const DF df;
+    const VF half = hn::Set(df, 0.5f), zero = hn::Zero(df);
+    VF sdf = nearest_sdf;
+    // Lanes that finish this iteration (all active ones but those left waiting below).
+    M stepping = active;
+    if (m.knobs.interpolate) {
+      const M near_surface =
+          hn::And(found, hn::And(hn::Le(sdf, hn::Set(df, 0.1f)), hn::Ge(sdf, hn::Set(df, -0.5f))));
+      if (!hn::AllFalse(df, near_surface)) {
+        // Trilinear reads pay off in batches: lanes that need one wait (same position, so the
+        // same read next time) until half the lanes do, or until no other lane can move on.
+        const std::size_t batch = std::max<std::size_t>(1, hn::Lanes(df) / 2);
+        if (hn::CountTrue(df, near_surface) >= batch ||
+            hn::AllFalse(df, hn::Xor(near_surface, active)))
+          sdf = interpolated(near_surface, p, cached, ptr, m.lookup, m.voxels, sdf);
+        else
+          stepping = hn::AndNot(near_surface, stepping);
+      }
+    }
+    const M solid = hn::And(stepping, hn::And(found, hn::Le(sdf, zero)));
+    const M hit = hn::And(solid, seen);
+    seen = hn::Or(seen, hn::AndNot(solid, stepping));
+    if (!hn::AllFalse(df, hit)) {
+      m.hits.add(hit, p, d, sdf, pixel);
+      active = hn::AndNot(hit, active);
+      stepping = hn::AndNot(hit, stepping);
+    }
+    // Step: max(sdf * mu, 1) voxels in an allocated block, else to just past the block's face.
+    VF step = lane_fmax(hn::Mul(sdf, hn::Set(df, mu_in_voxels(m.params))), hn::Set(df, 1.0f));
+    const M unallocated = hn::AndNot(found, stepping);
+    if (!hn::AllFalse(df, unallocated)) {
+      Vec3 q;
+      for (int a = 0; a < 3; ++a) q.v[a] = hn::Add(p.v[a], half);
+      step = hn::IfThenElse(unallocated, block_exit_distance(q, d), step);
+    }
+    const Vec3 moved_on = advance(p, d, step);
+    for (int a = 0; a < 3; ++a) p.v[a] = hn::IfThenElse(stepping, moved_on.v[a], p.v[a]);
+    t = hn::IfThenElse(stepping, hn::Add(t, step), t);
+    const M missed = hn::AndNot(hn::Lt(t, len), stepping);
+    if (!hn::AllFalse(df, missed)) {
+      alignas(64) int32_t where[kMaxLanes];
+      hn::Store(pixel, DI(), where);
+      for_each_lane(missed, [&](int l) { m.out[where[l]] = Float4{}; });
+      active = hn::AndNot(missed, active);
+    }
+  }
+};
+
+}  // namespace
+
+void MarchRaysLanes(const RayQueue& queue, const BlockLookup& lookup, const kf_voxel* voxels,
+                    kf_map_params params, kf_ray_knobs knobs, Float4* out) {
+  const DF df;
+  const DI di;
+  thread_local Hits hits;
+  hits.reset(queue.size());
+  MarchShared shared{queue, lookup, voxels, params, knobs, out, hits};
+  // Each phase of an iteration for all groups before the next phase: while one group waits
+  // for its gathers the others' are in flight.
+  LaneGroup groups[kLaneGroups];
+  while (true) {
+    bool any = false;
+    for (LaneGroup& g : groups) {
+      g.refill(shared);
+      any |= !hn::AllFalse(df, g.active);
+    }
+    if (!any) break;
+    for (LaneGroup& g : groups)
+      if (!hn::AllFalse(df, g.active)) g.look_up(shared);
+    for (LaneGroup& g : groups)
+      if (!hn::AllFalse(df, g.active)) g.read_nearest(shared);
+    for (LaneGroup& g : groups)
+      if (!hn::AllFalse(df, g.active)) g.step(shared);
+  }
+  const int lanes = static_cast<int>(hn::Lanes(df));
+  for (int k = 0; k < hits.count; k += lanes) {
+    const M m = hn::FirstN(df, static_cast<std::size_t>(hits.count - k));
+    Vec3 p, d;
+    for (int a = 0; a < 3; ++a) {
+      p.v[a] = hn::LoadU(df, hits.f[a].data() + k);
+      d.v[a] = hn::LoadU(df, hits.f[3 + a].data() + k);
+    }
+    finish(m, p, d, hn::LoadU(df, hits.f[6].data() + k), hn::LoadU(di, hits.pixel.data() + k),
+           lookup, voxels, params, knobs, out);
+  }
+}
+
+}  // namespace kf::cpu::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 namespace kf::cpu {
+
+HWY_EXPORT(MarchRaysLanes);
 
 void march_rays_scalar(const RayQueue& queue, VoxelReader& reader, kf_map_params params,
                        kf_ray_knobs knobs, Float4* out) {
@@ -23,280 +318,13 @@ void march_rays_scalar(const RayQueue& queue, VoxelReader& reader, kf_map_params
   }
 }
 
-#if KF_RAY_BATCH_AVX512
-
-bool batched_march_available() {
-  return true;
-}
-
-namespace {
-
-using avx512::Mask;
-using avx512::Vec3;
-
-constexpr int kLaneGroups = 4;
-constexpr int kInterpolationBatch = 8;
-
-template <class Fn>
-void for_each_lane(Mask m, Fn&& fn) {
-  for (unsigned bits = m; bits != 0; bits &= bits - 1) fn(__builtin_ctz(bits));
-}
-
-// Lane values in memory, for the lanes that take a scalar path.
-struct Spill {
-  alignas(64) float f[3][16];
-  explicit Spill(const Vec3& p) {
-    for (int a = 0; a < 3; ++a) _mm512_store_ps(f[a], p.v[a]);
-  }
-  kf_float3 at(int l) const { return kf_f3(f[0][l], f[1][l], f[2][l]); }
-};
-
-// VoxelReader::interpolated at p for the lanes of `lanes` (b / ptr: a block and its pool index
-// per lane, see avx512::interpolated_lanes).
-__m512 interpolated(Mask lanes, const Vec3& p, const __m512i b[3], __m512i ptr,
-                    const BlockLookup& lookup, const kf_voxel* voxels, __m512 sdf) {
-  return _mm512_mask_mov_ps(sdf, lanes,
-                            avx512::interpolated_lanes(lanes, p, b, ptr, lookup, voxels));
-}
-
-// ray_finish for the lanes of `lanes`: writes out[pixel] = (p_W, 1).
-void finish(Mask lanes, Vec3 p, const Vec3& d, __m512 sdf, __m512i pixel, const BlockLookup& lookup,
-            const kf_voxel* voxels, kf_map_params params, kf_ray_knobs knobs, VoxelReader& reader,
-            Float4* out) {
-  const __m512 mu = _mm512_set1_ps(mu_in_voxels(params));
-  p = avx512::advance(p, d, _mm512_mul_ps(sdf, mu));
-  if (knobs.refine) {
-    __m512i v[3], b[3];
-    for (int a = 0; a < 3; ++a) {
-      // The block of floor(p) (trilinear) or of floor(p + 0.5) (nearest).
-      const __m512 at = knobs.interpolate ? p.v[a] : _mm512_add_ps(p.v[a], _mm512_set1_ps(0.5f));
-      v[a] = _mm512_cvttps_epi32(avx512::floor_ps(at));
-      b[a] = _mm512_srai_epi32(v[a], 3);
-    }
-    const __m512i ptr = avx512::find_blocks(lanes, b, lookup);
-    if (knobs.interpolate) {
-      sdf = interpolated(lanes, p, b, ptr, lookup, voxels, sdf);
-    } else {
-      const Mask found = lanes & _mm512_cmpge_epi32_mask(ptr, _mm512_setzero_si512());
-      sdf = avx512::gather_sdf(found, avx512::voxel_index(ptr, avx512::local_index(v)), voxels);
-    }
-    p = avx512::advance(p, d, _mm512_mul_ps(sdf, mu));
-  }
-  const __m512 voxel = _mm512_set1_ps(params.voxel_size_m);
-  for (__m512& c : p.v) c = _mm512_mul_ps(c, voxel);
-  const Spill p_W(p);
-  alignas(64) int where[16];
-  _mm512_store_si512(where, pixel);
-  for_each_lane(lanes, [&](int l) {
-    out[where[l]] = Float4{p_W.f[0][l], p_W.f[1][l], p_W.f[2][l], 1.0f};
-  });
-}
-
-// Rays that hit, waiting for ray_finish: done 16 at a time after the march (one at a time as
-// they come, each would cost a whole vector pass).
-struct Hits {
-  std::vector<float> f[7];  // p x, y, z; dir x, y, z; sdf
-  std::vector<int> pixel;
-  int count = 0;
-
-  // Empties the list, with room for `rays` hits and a lane set of slack (the arrays keep
-  // their size between marches: allocating and clearing them for every row of tiles made
-  // BM_Raycast 4 % slower, 5.32 against 5.12 ms on one thread).
-  void reset(std::size_t rays) {
-    if (pixel.size() < rays + 16) {
-      for (auto& v : f) v.resize(rays + 16);
-      pixel.resize(rays + 16);
-    }
-    count = 0;
-  }
-  void add(Mask lanes, const Vec3& p, const Vec3& d, __m512 sdf, __m512i where) {
-    for (int a = 0; a < 3; ++a) {
-      _mm512_mask_compressstoreu_ps(f[a].data() + count, lanes, p.v[a]);
-      _mm512_mask_compressstoreu_ps(f[3 + a].data() + count, lanes, d.v[a]);
-    }
-    _mm512_mask_compressstoreu_ps(f[6].data() + count, lanes, sdf);
-    _mm512_mask_compressstoreu_epi32(pixel.data() + count, lanes, where);
-    count += __builtin_popcount(lanes);
-  }
-};
-
-// What every lane group of one march shares.
-struct MarchShared {
-  const RayQueue& queue;
-  VoxelReader& reader;
-  const BlockLookup& lookup;
-  const kf_voxel* voxels;
-  kf_map_params params;
-  kf_ray_knobs knobs;
-  Float4* out;
-  Hits& hits;
-  int next = 0;  // the next ray of the queue to start
-};
-
-// 16 rays in flight, one per lane.
-struct LaneGroup {
-  Vec3 p{{_mm512_setzero_ps(), _mm512_setzero_ps(), _mm512_setzero_ps()}};
-  Vec3 d = p;
-  __m512 t = _mm512_setzero_ps(), len = _mm512_setzero_ps();
-  // Per lane, the block of its last nearest read and its pool index (-1: not allocated); the
-  // cache stays valid from one ray to the next.
-  __m512i cached[3] = {_mm512_set1_epi32(0x7fffffff), _mm512_set1_epi32(0x7fffffff),
-                       _mm512_set1_epi32(0x7fffffff)};
-  __m512i ptr = _mm512_set1_epi32(-1), pixel = _mm512_setzero_si512();
-  Mask active = 0, seen = 0;  // seen: kf_cast_ray's seen_positive
-
-  // Refills free lanes from the queue (expand-load: consecutive rays into the free lanes).
-  void refill(MarchShared& m) {
-    const Mask free_lanes = static_cast<Mask>(~active);
-    const int n = static_cast<int>(m.queue.size());
-    if (free_lanes == 0 || m.next >= n) return;
-    const int room = __builtin_popcount(free_lanes), take = std::min(room, n - m.next);
-    const Mask fill =
-        take == room ? free_lanes : static_cast<Mask>(_pdep_u32((1u << take) - 1, free_lanes));
-    const RayQueue& q = m.queue;
-    const float* from[6] = {q.sx.data(), q.sy.data(), q.sz.data(),
-                            q.dx.data(), q.dy.data(), q.dz.data()};
-    for (int a = 0; a < 3; ++a) {
-      p.v[a] = _mm512_mask_expandloadu_ps(p.v[a], fill, from[a] + m.next);
-      d.v[a] = _mm512_mask_expandloadu_ps(d.v[a], fill, from[3 + a] + m.next);
-    }
-    len = _mm512_mask_expandloadu_ps(len, fill, q.length.data() + m.next);
-    pixel = _mm512_mask_expandloadu_epi32(pixel, fill, q.pixel.data() + m.next);
-    t = _mm512_mask_mov_ps(t, fill, _mm512_setzero_ps());
-    seen = static_cast<Mask>(seen & ~fill);
-    active = static_cast<Mask>(active | fill);
-    m.next += take;
-  }
-
-  // One iteration of kf_cast_ray's loop in every active lane is look_up(), read_nearest() and
-  // step(), called in that order. march_rays calls each phase for every group before the next
-  // phase, so that the groups' gathers (block look-ups, then voxels) are in flight together
-  // instead of one group's latency after the other's.
-
-  // The nearest voxel of p (VoxelReader::nearest): its block, looked up where a lane moved.
-  __m512i v[3];
-  __attribute__((always_inline)) void look_up(MarchShared& m) {
-    const __m512 half = _mm512_set1_ps(0.5f);
-    __m512i b[3];
-    Mask moved = 0;
-    for (int a = 0; a < 3; ++a) {
-      v[a] = _mm512_cvttps_epi32(avx512::floor_ps(_mm512_add_ps(p.v[a], half)));
-      b[a] = _mm512_srai_epi32(v[a], 3);
-      moved |= _mm512_mask_cmpneq_epi32_mask(active, b[a], cached[a]);
-    }
-    if (moved != 0) {
-      ptr = _mm512_mask_mov_epi32(ptr, moved, avx512::find_blocks(moved, b, m.lookup));
-      for (int a = 0; a < 3; ++a) cached[a] = _mm512_mask_mov_epi32(cached[a], moved, b[a]);
-    }
-  }
-
-  // Its sdf.
-  Mask found = 0;
-  __m512 nearest_sdf = _mm512_setzero_ps();
-  __attribute__((always_inline)) void read_nearest(MarchShared& m) {
-    found = _mm512_mask_cmpge_epi32_mask(active, ptr, _mm512_setzero_si512());
-    nearest_sdf =
-        avx512::gather_sdf(found, avx512::voxel_index(ptr, avx512::local_index(v)), m.voxels);
-  }
-
-  // The rest of the iteration.
-  __attribute__((always_inline)) void step(MarchShared& m) {
-    const __m512 half = _mm512_set1_ps(0.5f), zero = _mm512_setzero_ps();
-    __m512 sdf = nearest_sdf;
-    // Lanes that finish this iteration (all active ones but those left waiting below).
-    Mask stepping = active;
-    if (m.knobs.interpolate) {
-      const Mask near_surface = found & _mm512_cmp_ps_mask(sdf, _mm512_set1_ps(0.1f), _CMP_LE_OQ) &
-                                _mm512_cmp_ps_mask(sdf, _mm512_set1_ps(-0.5f), _CMP_GE_OQ);
-      if (near_surface != 0) {
-        // Trilinear reads pay off in batches: lanes that need one wait (same position, so the
-        // same read next time) until enough do, or until no other lane can move on.
-        if (__builtin_popcount(near_surface) >= kInterpolationBatch || near_surface == active)
-          sdf = interpolated(near_surface, p, cached, ptr, m.lookup, m.voxels, sdf);
-        else
-          stepping = static_cast<Mask>(stepping & ~near_surface);
-      }
-    }
-    const Mask solid = stepping & found & _mm512_cmp_ps_mask(sdf, zero, _CMP_LE_OQ);
-    const Mask hit = solid & seen;
-    seen = static_cast<Mask>(seen | (stepping & ~solid));
-    if (hit != 0) {
-      m.hits.add(hit, p, d, sdf, pixel);
-      active = static_cast<Mask>(active & ~hit);
-      stepping = static_cast<Mask>(stepping & ~hit);
-    }
-    // Step: max(sdf * mu, 1) voxels in an allocated block, else to just past the block's face.
-    __m512 step = avx512::lane_fmax(_mm512_mul_ps(sdf, _mm512_set1_ps(mu_in_voxels(m.params))),
-                                    _mm512_set1_ps(1.0f));
-    const Mask unallocated = stepping & ~found;
-    if (unallocated != 0) {
-      Vec3 q;
-      for (int a = 0; a < 3; ++a) q.v[a] = _mm512_add_ps(p.v[a], half);
-      step = _mm512_mask_mov_ps(step, unallocated, avx512::block_exit_distance(q, d));
-    }
-    const Vec3 moved_on = avx512::advance(p, d, step);
-    for (int a = 0; a < 3; ++a) p.v[a] = _mm512_mask_mov_ps(p.v[a], stepping, moved_on.v[a]);
-    t = _mm512_mask_add_ps(t, stepping, t, step);
-    const Mask missed = stepping & ~_mm512_cmp_ps_mask(t, len, _CMP_LT_OQ);
-    if (missed != 0) {
-      alignas(64) int where[16];
-      _mm512_store_si512(where, pixel);
-      for_each_lane(missed, [&](int l) { m.out[where[l]] = Float4{}; });
-      active = static_cast<Mask>(active & ~missed);
-    }
-  }
-};
-
-}  // namespace
-
 void march_rays(const RayQueue& queue, VoxelReader& reader, const BlockLookup& lookup,
                 const kf_voxel* voxels, kf_map_params params, kf_ray_knobs knobs, Float4* out) {
-  thread_local Hits hits;
-  hits.reset(queue.size());
-  MarchShared shared{queue, reader, lookup, voxels, params, knobs, out, hits};
-  // Four groups, each phase of an iteration for all of them before the next phase: a ray's
-  // march is a chain of dependent loads, and while one group waits for its gathers the
-  // others' are in flight (two groups stepped one after the other, as before, were 10-15 %
-  // slower; with the block grid, two phased groups 10 % and three 4 % slower than four, six
-  // no faster).
-  LaneGroup groups[kLaneGroups];
-  while (true) {
-    bool any = false;
-    for (LaneGroup& g : groups) {
-      g.refill(shared);
-      any |= g.active != 0;
-    }
-    if (!any) break;
-    for (LaneGroup& g : groups)
-      if (g.active != 0) g.look_up(shared);
-    for (LaneGroup& g : groups)
-      if (g.active != 0) g.read_nearest(shared);
-    for (LaneGroup& g : groups)
-      if (g.active != 0) g.step(shared);
-  }
-  for (int k = 0; k < hits.count; k += 16) {
-    const Mask lanes = hits.count - k >= 16 ? Mask(0xffff) : Mask((1u << (hits.count - k)) - 1);
-    Vec3 p, d;
-    for (int a = 0; a < 3; ++a) {
-      p.v[a] = _mm512_loadu_ps(hits.f[a].data() + k);
-      d.v[a] = _mm512_loadu_ps(hits.f[3 + a].data() + k);
-    }
-    finish(lanes, p, d, _mm512_loadu_ps(hits.f[6].data() + k),
-           _mm512_loadu_si512(hits.pixel.data() + k), lookup, voxels, params, knobs, reader, out);
-  }
+  if (simd_use_scalar())
+    march_rays_scalar(queue, reader, params, knobs, out);
+  else
+    HWY_DYNAMIC_DISPATCH(MarchRaysLanes)(queue, lookup, voxels, params, knobs, out);
 }
-
-#else  // no AVX-512: the scalar march
-
-bool batched_march_available() {
-  return false;
-}
-
-void march_rays(const RayQueue& queue, VoxelReader& reader, const BlockLookup&, const kf_voxel*,
-                kf_map_params params, kf_ray_knobs knobs, Float4* out) {
-  march_rays_scalar(queue, reader, params, knobs, out);
-}
-
-#endif
 
 }  // namespace kf::cpu
+#endif  // HWY_ONCE

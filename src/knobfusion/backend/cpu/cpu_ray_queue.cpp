@@ -1,18 +1,104 @@
+// The ray queue and the set-up of its rays (kf_cast_ray's first phase): the scalar form (the
+// reference) and the lane form, written once with Google Highway for every SIMD target and
+// chosen at run time (core/simd_target.hpp); they queue the same rays, bit for bit.
 #include "knobfusion/backend/cpu/cpu_ray_batch.hpp"
+#include "knobfusion/core/simd_target.hpp"
 
-#if defined(__AVX512F__) && defined(__BMI2__)
-#define KF_RAY_QUEUE_AVX512 1
-// GCC 12's _mm512_undefined_* initialise a variable from itself, which -Wuninitialized
-// reports wherever those intrinsics are inlined (a known false positive).
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#include "knobfusion/backend/cpu/cpu_ray_lanes_avx512.hpp"
-#endif
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "knobfusion/backend/cpu/cpu_ray_queue.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+#include <hwy/highway.h>
 
-// The ray queue and the set-up of its rays (kf_cast_ray's first phase).
+#include "knobfusion/backend/cpu/cpu_ray_lanes-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace kf::cpu::HWY_NAMESPACE {
+
+// queue_rays_scalar, a vector of pixels at a time (ray_setup in every lane). Returns false,
+// queueing nothing, when the rectangle is too large for the lanes' float pixel coordinates.
+bool QueueRaysLanes(RayQueue& queue, kf_map_params params, kf_pose T_W_C, kf_intrinsics K, int x0,
+                    int x1, int y0, int y1, float z_start, float z_end, Float4* out) {
+  static_assert(kMaxLanes <= kQueueSlack, "compress_store writes a whole vector");
+  const DF df;
+  const DI di;
+  const int w = x1 - x0, n = w * (y1 - y0);
+  // Pixel k + l of the rectangle, row by row, in lane l: row (k + l) / w, computed in float,
+  // which keeps the lanes out of memory. (k + l + 0.5) / w is at least 0.5 / w from an
+  // integer; the float product's error is below (n / w) 2^-23, so exact while n < 2^22.
+  if (n >= (1 << 22)) return false;
+  const float inv_voxel = 1.0f / params.voxel_size_m;
+  const VF zs = hn::Set(df, z_start), ze = hn::Set(df, z_end);
+  const VF cx = hn::Set(df, K.cx), cy = hn::Set(df, K.cy);
+  const VF fx = hn::Set(df, K.fx), fy = hn::Set(df, K.fy);
+  const VF iv = hn::Set(df, inv_voxel), zero = hn::Zero(df);
+  // kf_pose_apply: ((m0 x + m1 y) + m2 z) + m3.
+  auto apply = [&](const Vec3& p_C) {
+    Vec3 p_W;
+    for (int r = 0; r < 3; ++r) {
+      const float* m = T_W_C.m + 4 * r;
+      VF acc = hn::Add(hn::Mul(hn::Set(df, m[0]), p_C.v[0]), hn::Mul(hn::Set(df, m[1]), p_C.v[1]));
+      acc = hn::Add(acc, hn::Mul(hn::Set(df, m[2]), p_C.v[2]));
+      p_W.v[r] = hn::Add(acc, hn::Set(df, m[3]));
+    }
+    return p_W;
+  };
+  const VI lane = hn::Iota(di, 0);
+  const VF inv_w = hn::Set(df, 1.0f / static_cast<float>(w));
+  const VI wi = hn::Set(di, w);
+  const int lanes_n = static_cast<int>(hn::Lanes(df));
+  float* const to_start[3] = {queue.sx.data(), queue.sy.data(), queue.sz.data()};
+  float* const to_dir[3] = {queue.dx.data(), queue.dy.data(), queue.dz.data()};
+  for (int k = 0; k < n; k += lanes_n) {
+    const M lanes = hn::FirstN(df, static_cast<std::size_t>(n - k));
+    const VI index = hn::Add(hn::Set(di, k), lane);
+    const VI row =
+        hn::ConvertTo(di, hn::Mul(hn::Add(hn::ConvertTo(df, index), hn::Set(df, 0.5f)), inv_w));
+    const VI xi = hn::Add(hn::Set(di, x0), hn::Sub(index, hn::Mul(row, wi)));
+    const VI yi = hn::Add(hn::Set(di, y0), row);
+    // kf_backproject(K, u, v, z): ((u - cx) / fx * z, (v - cy) / fy * z, z).
+    const VF rx = hn::Div(hn::Sub(hn::ConvertTo(df, xi), cx), fx);
+    const VF ry = hn::Div(hn::Sub(hn::ConvertTo(df, yi), cy), fy);
+    const Vec3 s_W = apply({{hn::Mul(rx, zs), hn::Mul(ry, zs), zs}});
+    const Vec3 e_W = apply({{hn::Mul(rx, ze), hn::Mul(ry, ze), ze}});
+    Vec3 start, diff;
+    for (int a = 0; a < 3; ++a) {
+      start.v[a] = hn::Mul(s_W.v[a], iv);
+      diff.v[a] = hn::Sub(hn::Mul(e_W.v[a], iv), start.v[a]);
+    }
+    // kf_length3: sqrt((x x + y y) + z z).
+    const VF length =
+        hn::Sqrt(hn::Add(hn::Add(hn::Mul(diff.v[0], diff.v[0]), hn::Mul(diff.v[1], diff.v[1])),
+                         hn::Mul(diff.v[2], diff.v[2])));
+    const M valid = hn::And(lanes, hn::Gt(length, zero));
+    const VF inv_length = hn::Div(hn::Set(df, 1.0f), length);
+    const VI pixel = hn::Add(xi, hn::Mul(yi, hn::Set(di, K.width)));
+    // The queue's arrays have a vector of slack: compress_store writes whole vectors.
+    const int q = queue.count;
+    for (int a = 0; a < 3; ++a) {
+      compress_store(start.v[a], valid, df, to_start[a] + q);
+      compress_store(hn::Mul(diff.v[a], inv_length), valid, df, to_dir[a] + q);
+    }
+    compress_store(length, valid, df, queue.length.data() + q);
+    queue.count += static_cast<int>(compress_store(pixel, to_i(valid), di, queue.pixel.data() + q));
+    if (const M none = hn::AndNot(valid, lanes); !hn::AllFalse(df, none)) {
+      alignas(64) int32_t where[kMaxLanes];
+      hn::Store(pixel, di, where);
+      for_each_lane(none, [&](int l) { out[where[l]] = Float4{}; });
+    }
+  }
+  return true;
+}
+
+}  // namespace kf::cpu::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 namespace kf::cpu {
 
+HWY_EXPORT(QueueRaysLanes);
+
 void RayQueue::reset(int capacity) {
-  const std::size_t n = static_cast<std::size_t>(capacity) + 16;
+  const std::size_t n = static_cast<std::size_t>(capacity) + kQueueSlack;
   if (pixel.size() < n) {
     for (std::vector<float>* v : {&sx, &sy, &sz, &dx, &dy, &dz, &length}) v->resize(n);
     pixel.resize(n);
@@ -46,91 +132,12 @@ void queue_rays_scalar(RayQueue& queue, kf_map_params params, kf_pose T_W_C, kf_
     }
 }
 
-#if KF_RAY_QUEUE_AVX512
-
-using avx512::Mask;
-using avx512::Vec3;
-
 void queue_rays(RayQueue& queue, kf_map_params params, kf_pose T_W_C, kf_intrinsics K, int x0,
                 int x1, int y0, int y1, float z_start, float z_end, Float4* out) {
-  const int w = x1 - x0, n = w * (y1 - y0);
-  const float inv_voxel = 1.0f / params.voxel_size_m;
-  const __m512 zs = _mm512_set1_ps(z_start), ze = _mm512_set1_ps(z_end);
-  const __m512 cx = _mm512_set1_ps(K.cx), cy = _mm512_set1_ps(K.cy);
-  const __m512 fx = _mm512_set1_ps(K.fx), fy = _mm512_set1_ps(K.fy);
-  const __m512 iv = _mm512_set1_ps(inv_voxel), zero = _mm512_setzero_ps();
-  // kf_pose_apply: ((m0 x + m1 y) + m2 z) + m3.
-  auto apply = [&](const Vec3& p) {
-    Vec3 out_W;
-    for (int r = 0; r < 3; ++r) {
-      const float* m = T_W_C.m + 4 * r;
-      __m512 acc = _mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(m[0]), p.v[0]),
-                                 _mm512_mul_ps(_mm512_set1_ps(m[1]), p.v[1]));
-      acc = _mm512_add_ps(acc, _mm512_mul_ps(_mm512_set1_ps(m[2]), p.v[2]));
-      out_W.v[r] = _mm512_add_ps(acc, _mm512_set1_ps(m[3]));
-    }
-    return out_W;
-  };
-  // Pixel k + l of the rectangle, row by row, in lane l: row (k + l) / w, computed in float,
-  // which keeps the lanes out of memory. (k + l + 0.5) / w is at least 0.5 / w from an
-  // integer; the float product's error is below (n / w) 2^-23, so exact while n < 2^22.
-  if (n >= (1 << 22)) {
+  if (simd_use_scalar() || !HWY_DYNAMIC_DISPATCH(QueueRaysLanes)(queue, params, T_W_C, K, x0, x1,
+                                                                 y0, y1, z_start, z_end, out))
     queue_rays_scalar(queue, params, T_W_C, K, x0, x1, y0, y1, z_start, z_end, out);
-    return;
-  }
-  const __m512i lane = _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
-  const __m512 inv_w = _mm512_set1_ps(1.0f / static_cast<float>(w));
-  const __m512i wi = _mm512_set1_epi32(w);
-  for (int k = 0; k < n; k += 16) {
-    const Mask lanes = n - k >= 16 ? Mask(0xffff) : Mask((1u << (n - k)) - 1);
-    const __m512i index = _mm512_add_epi32(_mm512_set1_epi32(k), lane);
-    const __m512i row = _mm512_cvttps_epi32(
-        _mm512_mul_ps(_mm512_add_ps(_mm512_cvtepi32_ps(index), _mm512_set1_ps(0.5f)), inv_w));
-    const __m512i xi = _mm512_add_epi32(_mm512_set1_epi32(x0),
-                                        _mm512_sub_epi32(index, _mm512_mullo_epi32(row, wi)));
-    const __m512i yi = _mm512_add_epi32(_mm512_set1_epi32(y0), row);
-    // kf_backproject(K, u, v, z): ((u - cx) / fx * z, (v - cy) / fy * z, z).
-    const __m512 rx = _mm512_div_ps(_mm512_sub_ps(_mm512_cvtepi32_ps(xi), cx), fx);
-    const __m512 ry = _mm512_div_ps(_mm512_sub_ps(_mm512_cvtepi32_ps(yi), cy), fy);
-    const Vec3 s_W = apply({{_mm512_mul_ps(rx, zs), _mm512_mul_ps(ry, zs), zs}});
-    const Vec3 e_W = apply({{_mm512_mul_ps(rx, ze), _mm512_mul_ps(ry, ze), ze}});
-    Vec3 start, diff;
-    for (int a = 0; a < 3; ++a) {
-      start.v[a] = _mm512_mul_ps(s_W.v[a], iv);
-      diff.v[a] = _mm512_sub_ps(_mm512_mul_ps(e_W.v[a], iv), start.v[a]);
-    }
-    const __m512 length = _mm512_sqrt_ps(_mm512_add_ps(
-        _mm512_add_ps(_mm512_mul_ps(diff.v[0], diff.v[0]), _mm512_mul_ps(diff.v[1], diff.v[1])),
-        _mm512_mul_ps(diff.v[2], diff.v[2])));
-    const Mask valid = lanes & _mm512_cmp_ps_mask(length, zero, _CMP_GT_OQ);
-    const __m512 inv_length = _mm512_div_ps(_mm512_set1_ps(1.0f), length);
-    const __m512i pixel = _mm512_add_epi32(xi, _mm512_mullo_epi32(yi, _mm512_set1_epi32(K.width)));
-    const int q = queue.count;
-    for (int a = 0; a < 3; ++a) {
-      float* to_start = (a == 0 ? queue.sx : a == 1 ? queue.sy : queue.sz).data() + q;
-      float* to_dir = (a == 0 ? queue.dx : a == 1 ? queue.dy : queue.dz).data() + q;
-      _mm512_mask_compressstoreu_ps(to_start, valid, start.v[a]);
-      _mm512_mask_compressstoreu_ps(to_dir, valid, _mm512_mul_ps(diff.v[a], inv_length));
-    }
-    _mm512_mask_compressstoreu_ps(queue.length.data() + q, valid, length);
-    _mm512_mask_compressstoreu_epi32(queue.pixel.data() + q, valid, pixel);
-    queue.count += __builtin_popcount(valid);
-    if (const Mask none = lanes & ~valid; none != 0) {
-      alignas(64) int where[16];
-      _mm512_store_si512(where, pixel);
-      for (unsigned bits = none; bits != 0; bits &= bits - 1)
-        out[where[__builtin_ctz(bits)]] = Float4{};
-    }
-  }
 }
-
-#else
-
-void queue_rays(RayQueue& queue, kf_map_params params, kf_pose T_W_C, kf_intrinsics K, int x0,
-                int x1, int y0, int y1, float z_start, float z_end, Float4* out) {
-  queue_rays_scalar(queue, params, T_W_C, K, x0, x1, y0, y1, z_start, z_end, out);
-}
-
-#endif
 
 }  // namespace kf::cpu
+#endif  // HWY_ONCE

@@ -1,6 +1,7 @@
 // Ray Casting on the CPU: one task per row of range-image tiles; its rays, tile by tile (rays
-// of one tile cross the same blocks), are set up and then marched 16 at a time
-// (cpu_ray_batch.hpp). The result is exactly what shared/raycast.h's kf_cast_ray returns.
+// of one tile cross the same blocks), are set up and then marched a vector of rays at a time
+// on the active SIMD target (cpu_ray_batch.hpp). The result is exactly what shared/raycast.h's
+// kf_cast_ray returns.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
