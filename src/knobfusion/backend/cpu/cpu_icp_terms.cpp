@@ -17,6 +17,14 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 namespace {
 
+// AVX-512's vcompressps (register form); elsewhere a table and a permutation.
+#undef KF_NATIVE_COMPRESS32
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+#define KF_NATIVE_COMPRESS32 1
+#else
+#define KF_NATIVE_COMPRESS32 0
+#endif
+
 using DF = hn::ScalableTag<float>;
 using DI = hn::RebindToSigned<DF>;
 using VF = hn::Vec<DF>;
@@ -47,38 +55,37 @@ struct F4 {
   VF x, y, z, w;
 };
 
+// The float4s map[at[0]], map[at[4]], map[at[8]], ... as the 128-bit blocks of one vector.
+template <class D>
+HWY_INLINE hn::Vec<D> load_blocks(D d, const kf_float4* map, const int32_t* at) {
+  if constexpr (hn::MaxLanes(D()) == 4) {
+    return hn::LoadU(d, &map[at[0]].x);
+  } else {
+    const hn::Half<D> dh;
+    return hn::Combine(d, load_blocks(dh, map, at + hn::Lanes(dh)), load_blocks(dh, map, at));
+  }
+}
+
 // The kf_float4s map[index], one per lane. Every index must be in the map: the caller zeroes
 // those of inactive lanes (Highway 1.0 has no masked gather), whose values are then ignored.
+// One 128-bit load per float4 and a 4x4 transpose per block: cheaper than gathers (on Zen 4,
+// whose gathers are microcoded, the whole row took 1.3-1.5x longer with them).
 HWY_INLINE F4 load_float4(const kf_float4* map, VI index) {
   const DF d;
-#if HWY_MAX_BYTES == 16
-  // Four lanes: four 128-bit loads and a 4x4 transpose beat any gather.
-  alignas(16) int32_t at[4];
+  const hn::Repartition<uint64_t, DF> d64;
+  alignas(HWY_MAX_BYTES) int32_t at[HWY_MAX_BYTES / sizeof(int32_t)];
   hn::Store(index, DI(), at);
-  const VF a = hn::LoadU(d, &map[at[0]].x), b = hn::LoadU(d, &map[at[1]].x);
-  const VF c = hn::LoadU(d, &map[at[2]].x), e = hn::LoadU(d, &map[at[3]].x);
-  const VF xy01 = hn::InterleaveLower(d, a, b), xy23 = hn::InterleaveLower(d, c, e);
-  const VF zw01 = hn::InterleaveUpper(d, a, b), zw23 = hn::InterleaveUpper(d, c, e);
-  return {hn::ConcatLowerLower(d, xy23, xy01), hn::ConcatUpperUpper(d, xy23, xy01),
-          hn::ConcatLowerLower(d, zw23, zw01), hn::ConcatUpperUpper(d, zw23, zw01)};
-#else
-  // Each float4 as two 64-bit halves (x, y) and (z, w): half the loads of one 32-bit gather per
-  // component.
-  const hn::Repartition<double, DF> dd;
-  const hn::RebindToSigned<decltype(dd)> d64;
-  const hn::Half<DI> dh;
-  const VI pairs = hn::ShiftLeft<1>(index);  // in doubles
-  const auto lo = hn::PromoteTo(d64, hn::LowerHalf(dh, pairs));
-  const auto hi = hn::PromoteTo(d64, hn::UpperHalf(dh, pairs));
-  const double* base = reinterpret_cast<const double*>(map);
-  const VF xy_lo = hn::BitCast(d, hn::GatherIndex(dd, base, lo));
-  const VF xy_hi = hn::BitCast(d, hn::GatherIndex(dd, base, hi));
-  const VF zw_lo = hn::BitCast(d, hn::GatherIndex(dd, base + 1, lo));
-  const VF zw_hi = hn::BitCast(d, hn::GatherIndex(dd, base + 1, hi));
-  // Even floats are x (z), odd ones y (w); lanes of the low half first.
-  return {hn::ConcatEven(d, xy_hi, xy_lo), hn::ConcatOdd(d, xy_hi, xy_lo),
-          hn::ConcatEven(d, zw_hi, zw_lo), hn::ConcatOdd(d, zw_hi, zw_lo)};
-#endif
+  // Block b of q[j] holds the float4 of lane 4b + j.
+  const VF q0 = load_blocks(d, map, at), q1 = load_blocks(d, map, at + 1);
+  const VF q2 = load_blocks(d, map, at + 2), q3 = load_blocks(d, map, at + 3);
+  const auto xy01 = hn::BitCast(d64, hn::InterleaveLower(d, q0, q1));  // x0 x1 y0 y1
+  const auto xy23 = hn::BitCast(d64, hn::InterleaveLower(d, q2, q3));
+  const auto zw01 = hn::BitCast(d64, hn::InterleaveUpper(d, q0, q1));  // z0 z1 w0 w1
+  const auto zw23 = hn::BitCast(d64, hn::InterleaveUpper(d, q2, q3));
+  return {hn::BitCast(d, hn::InterleaveLower(d64, xy01, xy23)),
+          hn::BitCast(d, hn::InterleaveUpper(d64, xy01, xy23)),
+          hn::BitCast(d, hn::InterleaveLower(d64, zw01, zw23)),
+          hn::BitCast(d, hn::InterleaveUpper(d64, zw01, zw23))};
 }
 
 // kf_sample_bilinear / kf_sample_nearest for the lanes of *keep; lanes without a sample (a
@@ -114,6 +121,64 @@ HWY_INLINE V3 sample(MF* keep, const kf_float4* map, int width, VF u, VF v, bool
   };
   return {blend(&F4::x), blend(&F4::y), blend(&F4::z)};
 }
+
+#if !KF_NATIVE_COMPRESS32
+// Row m: the lanes set in mask bits m, in order (then zeros).
+struct CompressTable {
+  static constexpr int kLanes = HWY_MAX_BYTES / sizeof(float);
+  static_assert(kLanes <= 8, "a table of 2^lanes rows");
+  int32_t index[1 << kLanes][kLanes] = {};
+  constexpr CompressTable() {
+    for (int m = 0; m < (1 << kLanes); ++m) {
+      int k = 0;
+      for (int i = 0; i < kLanes; ++i)
+        if ((m >> i) & 1) index[m][k++] = i;
+    }
+  }
+};
+alignas(64) constexpr CompressTable kCompressTable{};
+#endif
+
+// Moves the lanes of a mask to the front of a vector, the same permutation for every vector of
+// a chunk. Highway 1.0's CompressStore would do it, but on AVX2 and SSE4 it rebuilds its lookup
+// table on the stack at every call (GCC copies the non-static constexpr array: 9 copies of 1 KB
+// per chunk took half of the row's time), and on AVX-512 it stores with vcompressps to memory,
+// which Zen 4 microcodes; here a static table (the register form of compress on AVX-512).
+class Compactor {
+ public:
+  explicit Compactor(MF keep) : keep_(keep), count(static_cast<int>(hn::CountTrue(DF(), keep))) {
+#if !KF_NATIVE_COMPRESS32
+    uint8_t bits[8] = {};
+    hn::StoreMaskBits(DF(), keep, bits);
+    index_ = hn::LoadU(DI(), kCompressTable.index[bits[0]]);
+#endif
+  }
+  VF operator()(VF v) const {
+#if KF_NATIVE_COMPRESS32
+    return hn::Compress(v, keep_);
+#else
+    return hn::TableLookupLanes(v, hn::IndicesFromVec(DF(), index_));
+#endif
+  }
+  // x0 + the lane of each accepted lane, compacted.
+  VI lane_indices(int x0) const {
+#if KF_NATIVE_COMPRESS32
+    const DI di;
+    return hn::Compress(hn::Iota(di, x0), hn::RebindMask(di, keep_));
+#else
+    return hn::Add(hn::Set(DI(), x0), index_);
+#endif
+  }
+
+ private:
+  MF keep_;
+#if !KF_NATIVE_COMPRESS32
+  VI index_;
+#endif
+
+ public:
+  const int count;
+};
 
 }  // namespace
 
@@ -217,12 +282,14 @@ void RowTermsLanes(const IcpTermInputs& in, int y, IcpRowTerms& out) {
       const VF delta = hn::Set(d, in.huber_delta_m), a = hn::Abs(r);
       w = hn::IfThenElse(hn::Le(a, delta), one, hn::Div(delta, a));
     }
-    // CompressStore may write a whole vector: the row's padding has room for it.
+    // The accepted lanes, compacted (whole vectors are stored: the row's padding has room).
+    const Compactor compact(keep);
     const int k = out.count;
-    hn::CompressStore(hn::Iota(di, x0), hn::RebindMask(di, keep), di, out.x.data() + k);
-    for (int i = 0; i < 6; ++i) hn::CompressStore(J[i], keep, d, out.J[i].data() + k);
-    hn::CompressStore(r, keep, d, out.r.data() + k);
-    out.count += static_cast<int>(hn::CompressStore(w, keep, d, out.w.data() + k));
+    hn::StoreU(compact.lane_indices(x0), di, out.x.data() + k);
+    for (int i = 0; i < 6; ++i) hn::StoreU(compact(J[i]), d, out.J[i].data() + k);
+    hn::StoreU(compact(r), d, out.r.data() + k);
+    hn::StoreU(compact(w), d, out.w.data() + k);
+    out.count += compact.count;
   }
 }
 
