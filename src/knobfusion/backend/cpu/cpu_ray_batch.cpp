@@ -98,7 +98,7 @@ struct Hits {
       compress_store(d.v[a], lanes, df, f[3 + a].data() + count);
     }
     compress_store(sdf, lanes, df, f[6].data() + count);
-    count += static_cast<int>(compress_store(where, to_i(lanes), DI(), pixel.data() + count));
+    count += static_cast<int>(compress_store(where, lanes, DI(), pixel.data() + count));
   }
 };
 
@@ -154,13 +154,13 @@ struct LaneGroup {
     const M first_kept = hn::FirstN(df, static_cast<std::size_t>(kept));
     if (kept != 0) {
       for (int a = 0; a < 3; ++a) {
-        p.v[a] = hn::Compress(p.v[a], active);
-        d.v[a] = hn::Compress(d.v[a], active);
+        p.v[a] = compress(p.v[a], active);
+        d.v[a] = compress(d.v[a], active);
       }
-      t = hn::Compress(t, active);
-      len = hn::Compress(len, active);
-      pixel = hn::Compress(pixel, to_i(active));
-      seen = hn::And(first_kept, hn::MaskFromVec(hn::Compress(hn::VecFromMask(df, seen), active)));
+      t = compress(t, active);
+      len = compress(len, active);
+      pixel = compress(pixel, active);
+      seen = hn::And(first_kept, hn::MaskFromVec(compress(hn::VecFromMask(df, seen), active)));
     }
     // Lane l >= kept takes ray next + l - kept: a load at next - kept (>= 0, each kept lane
     // holds a ray started before next); the lanes past the queue's end read its slack.

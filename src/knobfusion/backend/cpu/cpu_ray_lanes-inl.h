@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "knobfusion/backend/cpu/cpu_ray_march.hpp"
 
@@ -68,13 +69,62 @@ HWY_INLINE M mask_from_bits(uint32_t bits) {
   return hn::LoadMaskBits(DF(), bytes);
 }
 
-// CompressStore: the lanes of `m` stored to p in lane order (and up to a vector of whatever
-// after them); returns their count. A compress into a register and a plain store: AVX-512's
-// compress-to-memory (which CompressStore uses there) is microcoded and slow on AMD Zen 4.
+// Compress (the lanes of `m` first, in lane order) by a table of lane orders, one per mask
+// (Highway 1.0.3's own Compress on AVX2 / SSE4 copies its 1 KB table onto the stack at every
+// call with GCC 12: BM_RaycastO3 on AVX2 was no faster than the scalar march).
+template <int kLanes>
+struct CompressTable {
+  // Lane order for each mask: per lane its source lane (kLanes > 4, for TableLookupLanes) or
+  // its 4 source bytes (kLanes == 4, for TableLookupBytes).
+  static constexpr int kEntry = kLanes == 4 ? 16 : kLanes;
+  using Index = std::conditional_t<kLanes == 4, uint8_t, int32_t>;
+  alignas(64) Index order[1 << kLanes][kEntry] = {};
+  constexpr CompressTable() {
+    for (int m = 0; m < (1 << kLanes); ++m) {
+      int k = 0;
+      for (int pass = 0; pass < 2; ++pass)  // the lanes of m, then the others
+        for (int l = 0; l < kLanes; ++l)
+          if (((m >> l) & 1) == (pass == 0 ? 1 : 0)) {
+            if constexpr (kLanes == 4) {
+              for (int b = 0; b < 4; ++b) order[m][4 * k + b] = static_cast<Index>(4 * l + b);
+            } else {
+              order[m][k] = l;
+            }
+            ++k;
+          }
+    }
+  }
+};
+template <int kLanes>
+inline constexpr CompressTable<kLanes> kCompressTable{};
+
+template <class V>
+HWY_INLINE V compress(V v, M m) {
+  const hn::DFromV<V> d;
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  return hn::Compress(v, hn::RebindMask(d, m));  // vcompress into a register: cheap
+#else
+  if constexpr (kMaxLanes == 4 || kMaxLanes == 8) {
+    const auto& row = kCompressTable<kMaxLanes>.order[mask_bits(m)];
+    if constexpr (kMaxLanes == 4) {
+      const hn::Repartition<uint8_t, decltype(d)> d8;
+      return hn::BitCast(d, hn::TableLookupBytes(hn::BitCast(d8, v), hn::Load(d8, row)));
+    } else {
+      return hn::TableLookupLanes(v, hn::IndicesFromVec(d, hn::Load(DI(), row)));
+    }
+  } else {
+    return hn::Compress(v, hn::RebindMask(d, m));
+  }
+#endif
+}
+
+// CompressStore: the lanes of `m` stored to p in lane order (and whatever lanes after them,
+// up to a whole vector); returns their count. A compress into a register and a plain store
+// (AVX-512's compress-to-memory, Highway's CompressStore there, is microcoded on AMD Zen 4).
 template <class D, class V>
-HWY_INLINE std::size_t compress_store(V v, hn::Mask<D> m, D d, hn::TFromD<D>* p) {
-  hn::StoreU(hn::Compress(v, m), d, p);
-  return hn::CountTrue(d, m);
+HWY_INLINE std::size_t compress_store(V v, M m, D d, hn::TFromD<D>* p) {
+  hn::StoreU(compress(v, m), d, p);
+  return hn::CountTrue(DF(), m);
 }
 
 template <class Fn>

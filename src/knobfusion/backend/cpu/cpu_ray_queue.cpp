@@ -79,7 +79,7 @@ bool QueueRaysLanes(RayQueue& queue, kf_map_params params, kf_pose T_W_C, kf_int
       compress_store(hn::Mul(diff.v[a], inv_length), valid, df, to_dir[a] + q);
     }
     compress_store(length, valid, df, queue.length.data() + q);
-    queue.count += static_cast<int>(compress_store(pixel, to_i(valid), di, queue.pixel.data() + q));
+    queue.count += static_cast<int>(compress_store(pixel, valid, di, queue.pixel.data() + q));
     if (const M none = hn::AndNot(valid, lanes); !hn::AllFalse(df, none)) {
       alignas(64) int32_t where[kMaxLanes];
       hn::Store(pixel, di, where);
