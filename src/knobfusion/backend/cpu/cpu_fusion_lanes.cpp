@@ -142,7 +142,7 @@ void FuseBlocksLanes(const FusionInputs& in, const FusionBlocks& blocks, std::ui
             hn::Store(pixel, di, pixels);
             hn::Store(sdf, di, sdfs);
             for (std::uint64_t bits = mask_bits(df, candidate); bits != 0; bits &= bits - 1) {
-              const int k = __builtin_ctzll(bits);
+              const int k = static_cast<int>(hwy::Num0BitsBelowLS1Bit_Nonzero64(bits));
               std::uint64_t& key = keys[pixels[k]];
               key = std::min(key, kf_combined_key(static_cast<short>(sdfs[k]),
                                                   kf_combined_voxel_id_of(slot, local0 + k)));
@@ -153,7 +153,7 @@ void FuseBlocksLanes(const FusionInputs& in, const FusionBlocks& blocks, std::ui
           hn::Store(pixel, di, pixels);
           hn::Store(eta, df, etas);
           for (std::uint64_t bits = mask_bits(df, accept); bits != 0; bits &= bits - 1) {
-            const int k = __builtin_ctzll(bits);
+            const int k = static_cast<int>(hwy::Num0BitsBelowLS1Bit_Nonzero64(bits));
             fuse_color(in, rgb, local0 + k, pixels[k], etas[k]);
           }
         }
