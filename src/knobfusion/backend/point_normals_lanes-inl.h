@@ -16,13 +16,11 @@
 
 #include <hwy/highway.h>
 
+#include "knobfusion/backend/lane_ops-inl.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace kf::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
-
-using DF = hn::ScalableTag<float>;
-using VF = hn::Vec<DF>;
-using MF = hn::Mask<DF>;
 
 // Lanes(DF()) points (or normals), one per lane, as components.
 struct PointLanes {
@@ -54,7 +52,7 @@ HWY_INLINE PointLanes point_map_normals(MF valid, const PointLanes& l, const Poi
   const VF nx = hn::Sub(hn::Mul(dyy, dxz), hn::Mul(dyz, dxy));
   const VF ny = hn::Sub(hn::Mul(dyz, dxx), hn::Mul(dyx, dxz));
   const VF nz = hn::Sub(hn::Mul(dyx, dxy), hn::Mul(dyy, dxx));
-  const VF len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(nx, nx), hn::Mul(ny, ny)), hn::Mul(nz, nz)));
+  const VF len = length3(Vec3{{nx, ny, nz}});
   valid = hn::And(valid, hn::Gt(len, hn::Zero(df)));  // !(len > 0) fails, NaN included
   const VF inv = hn::Div(hn::Set(df, 1.0f), len);
   return {hn::IfThenElseZero(valid, hn::Mul(nx, inv)), hn::IfThenElseZero(valid, hn::Mul(ny, inv)),

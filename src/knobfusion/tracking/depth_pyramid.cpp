@@ -100,8 +100,7 @@ int DownsampleWithHolesRowLanes(const Float4* top, const Float4* bottom, bool re
     PointLanes m{mean(&PointLanes::x), mean(&PointLanes::y), mean(&PointLanes::z),
                  hn::Set(d, 1.0f)};
     if (renormalize) {
-      const VF len =
-          hn::Sqrt(hn::Add(hn::Add(hn::Mul(m.x, m.x), hn::Mul(m.y, m.y)), hn::Mul(m.z, m.z)));
+      const VF len = length3(Vec3{{m.x, m.y, m.z}});
       hole = hn::Or(hole, hn::Le(len, zero));
       m.x = hn::Div(m.x, len);
       m.y = hn::Div(m.y, len);

@@ -4,8 +4,9 @@
 // cpu_fusion.cpp's scalar fuse_block (kf_voxel_pixel, kf_tsdf_accepts, kf_tsdf_update) in the
 // same order and association, with no contraction, so the voxels come out bit for bit as there:
 //   - kf_pose_apply's ((m0 x + m1 y) + m2 z) + m3: the z-independent m0 x + m1 y of a block's
-//     64 (x, y) columns is computed once per block, then + m2 z + m3 per slice;
-//   - KF_FMIN (kf_host_fmin) by its compares, kf_sdf_from_float's round half away from zero;
+//     64 (x, y) columns is computed once per block, then + m2 z + m3 per slice (lane_ops-inl.h's
+//     pose_row_xy and pose_row_finish);
+//   - KF_FMIN (kf_host_fmin) as lane_fmin, kf_sdf_from_float's round half away from zero;
 //   - the depth gather reads pixel 0 for lanes that are not inside the image (Highway 1.0.3 has
 //     no masked gather) and those lanes are dropped by the accept mask.
 // Colour (kf_color_update) and the Combined keys are done per accepted lane, in lane order.
@@ -14,36 +15,18 @@
 #include <hwy/foreach_target.h>  // must come before highway.h
 #include <hwy/highway.h>
 
-#include <cstring>
-
 #include "knobfusion/backend/cpu/cpu_fusion_lanes.hpp"
+#include "knobfusion/backend/lane_ops-inl.h"
 #include "knobfusion/shared/combined.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace kf::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-namespace {
-
-// The lanes of `m` as bits (lane 0 lowest).
-template <class D>
-std::uint64_t mask_bits(D d, hn::Mask<D> m) {
-  static_assert(HWY_MAX_BYTES / sizeof(float) <= 64, "more lanes than bits");
-  std::uint8_t bytes[8] = {};
-  hn::StoreMaskBits(d, m, bytes);
-  std::uint64_t bits;
-  std::memcpy(&bits, bytes, sizeof(bits));
-  return bits;
-}
-
-}  // namespace
-
 void FuseBlocksLanes(const FusionInputs& in, const FusionBlocks& blocks, std::uint64_t* keys) {
-  const hn::ScalableTag<float> df;
-  const hn::RebindToSigned<decltype(df)> di;
+  const DF df;
+  const DI di;
   const int N = static_cast<int>(hn::Lanes(df));
-  using VF = hn::Vec<decltype(df)>;
-  using VI = hn::Vec<decltype(di)>;
 
   const float* m = in.T_C_W.m;
   const VF m0 = hn::Set(df, m[0]), m1 = hn::Set(df, m[1]), m2 = hn::Set(df, m[2]);
@@ -52,13 +35,12 @@ void FuseBlocksLanes(const FusionInputs& in, const FusionBlocks& blocks, std::ui
   const VF m9 = hn::Set(df, m[9]), m10 = hn::Set(df, m[10]), m11 = hn::Set(df, m[11]);
   const VF voxel = hn::Set(df, in.voxel_m);
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f);
-  const VF fx = hn::Set(df, in.K.fx), fy = hn::Set(df, in.K.fy);
-  const VF cx = hn::Set(df, in.K.cx), cy = hn::Set(df, in.K.cy);
+  const LaneIntrinsics K(in.K);
   const VF u_max = hn::Set(df, static_cast<float>(in.K.width - 2));
   const VF v_max = hn::Set(df, static_cast<float>(in.K.height - 2));
   const VI width = hn::Set(di, in.K.width);
   const VF mu = hn::Set(df, in.mu_m), minus_mu = hn::Set(df, -in.mu_m);
-  const VF sdf_scale = hn::Set(df, KF_SDF_SCALE), inv_sdf_scale = hn::Set(df, 1.0f / KF_SDF_SCALE);
+  const VF sdf_scale = hn::Set(df, KF_SDF_SCALE);
   const VI max_w = hn::Set(di, in.max_weight);
   const VI lane = hn::Iota(di, 0);
   const VI seven = hn::Set(di, 7), one_i = hn::Set(di, 1), byte = hn::Set(di, 0xff);
@@ -83,9 +65,9 @@ void FuseBlocksLanes(const FusionInputs& in, const FusionBlocks& blocks, std::ui
       const VI l = hn::Add(lane, hn::Set(di, i));
       const VF p_x = hn::Mul(hn::ConvertTo(df, hn::Add(vx0, hn::And(l, seven))), voxel);
       const VF p_y = hn::Mul(hn::ConvertTo(df, hn::Add(vy0, hn::ShiftRight<3>(l))), voxel);
-      hn::Store(hn::Add(hn::Mul(m0, p_x), hn::Mul(m1, p_y)), df, xy_terms[0] + i);
-      hn::Store(hn::Add(hn::Mul(m4, p_x), hn::Mul(m5, p_y)), df, xy_terms[1] + i);
-      hn::Store(hn::Add(hn::Mul(m8, p_x), hn::Mul(m9, p_y)), df, xy_terms[2] + i);
+      hn::Store(pose_row_xy(m0, m1, p_x, p_y), df, xy_terms[0] + i);
+      hn::Store(pose_row_xy(m4, m5, p_x, p_y), df, xy_terms[1] + i);
+      hn::Store(pose_row_xy(m8, m9, p_x, p_y), df, xy_terms[2] + i);
     }
     for (int z = 0; z < KF_BLOCK_SIZE; ++z) {
       const VF p_z = hn::Set(df, static_cast<float>(e.z * KF_BLOCK_SIZE + z) * in.voxel_m);
@@ -93,14 +75,13 @@ void FuseBlocksLanes(const FusionInputs& in, const FusionBlocks& blocks, std::ui
       for (int i = 0; i < KF_BLOCK_SIZE * KF_BLOCK_SIZE; i += N) {
         const int local0 = z * KF_BLOCK_SIZE * KF_BLOCK_SIZE + i;  // kf_voxel_linear(x, y, z)
         // kf_pose_apply.
-        const VF c_x = hn::Add(hn::Add(hn::Load(df, xy_terms[0] + i), z0), m3);
-        const VF c_y = hn::Add(hn::Add(hn::Load(df, xy_terms[1] + i), z1), m7);
-        const VF c_z = hn::Add(hn::Add(hn::Load(df, xy_terms[2] + i), z2), m11);
+        const Vec3 c{{pose_row_finish(hn::Load(df, xy_terms[0] + i), z0, m3),
+                      pose_row_finish(hn::Load(df, xy_terms[1] + i), z1, m7),
+                      pose_row_finish(hn::Load(df, xy_terms[2] + i), z2, m11)}};
+        const VF c_z = c.v[2];
         // kf_project (z <= 0: behind) + kf_pixel_inside, as the positive test: the same for
         // every number, and a NaN (a non-finite pose) is outside rather than an index.
-        const VF inv_z = hn::Div(one, c_z);
-        const VF u = hn::Add(hn::Mul(hn::Mul(fx, c_x), inv_z), cx);
-        const VF v = hn::Add(hn::Mul(hn::Mul(fy, c_y), inv_z), cy);
+        const auto [u, v] = project(K, c);
         const auto inside =
             hn::And(hn::And(hn::Gt(c_z, zero), hn::And(hn::Ge(u, one), hn::Le(u, u_max))),
                     hn::And(hn::Ge(v, one), hn::Le(v, v_max)));
@@ -108,8 +89,7 @@ void FuseBlocksLanes(const FusionInputs& in, const FusionBlocks& blocks, std::ui
         const VI pixel = hn::Add(hn::ConvertTo(di, hn::Add(u, half)),
                                  hn::Mul(hn::ConvertTo(di, hn::Add(v, half)), width));
         // Lanes outside read pixel 0 (always in the image); the accept mask drops them.
-        const VF d =
-            hn::GatherIndex(df, in.depth, hn::IfThenElseZero(hn::RebindMask(di, inside), pixel));
+        const VF d = hn::GatherIndex(df, in.depth, hn::IfThenElseZero(to_i(inside), pixel));
         // kf_tsdf_accepts: d > 0 && d - z >= -mu.
         const VF eta = hn::Sub(d, c_z);
         const auto accept = hn::And(inside, hn::And(hn::Gt(d, zero), hn::Ge(eta, minus_mu)));
@@ -117,13 +97,10 @@ void FuseBlocksLanes(const FusionInputs& in, const FusionBlocks& blocks, std::ui
         // kf_tsdf_update on the lanes' voxels (sdf: low 16 bits, w: next 8, pad: top 8).
         std::int32_t* at = reinterpret_cast<std::int32_t*>(block + local0);
         const VI raw = hn::LoadU(di, at);
-        const VF old_sdf =
-            hn::Mul(hn::ConvertTo(df, hn::ShiftRight<16>(hn::ShiftLeft<16>(raw))), inv_sdf_scale);
+        const VF old_sdf = sdf_to_float(raw);
         const VI old_w = hn::And(hn::ShiftRight<16>(raw), byte);
         const VF ratio = hn::Div(eta, mu);
-        // KF_FMIN(1, ratio) = (1 < ratio || ratio != ratio) ? 1 : ratio.
-        const VF new_f =
-            hn::IfThenElse(hn::Or(hn::Lt(one, ratio), hn::Ne(ratio, ratio)), one, ratio);
+        const VF new_f = lane_fmin(one, ratio);  // KF_FMIN(1, ratio)
         const VF w_f = hn::ConvertTo(df, old_w);
         const VF fused = hn::Div(hn::Add(hn::Mul(w_f, old_sdf), new_f), hn::Add(w_f, one));
         // kf_sdf_from_float: round half away from zero, then (short).
@@ -135,27 +112,24 @@ void FuseBlocksLanes(const FusionInputs& in, const FusionBlocks& blocks, std::ui
         const VI w = hn::IfThenElse(hn::Lt(w1, max_w), w1, max_w);
         const VI updated =
             hn::Or(hn::Or(sdf, hn::ShiftLeft<16>(hn::And(w, byte))), hn::And(raw, pad_bits));
-        hn::BlendedStore(updated, hn::RebindMask(di, accept), di, at);
+        hn::BlendedStore(updated, to_i(accept), di, at);
         if (keys != nullptr) {  // kf_combined_candidate: |eta| <= mu
           const auto candidate = hn::And(accept, hn::Le(hn::Abs(eta), mu));
           if (!hn::AllFalse(df, candidate)) {
             hn::Store(pixel, di, pixels);
             hn::Store(sdf, di, sdfs);
-            for (std::uint64_t bits = mask_bits(df, candidate); bits != 0; bits &= bits - 1) {
-              const int k = static_cast<int>(hwy::Num0BitsBelowLS1Bit_Nonzero64(bits));
+            for_each_lane(candidate, [&](int k) {
               std::uint64_t& key = keys[pixels[k]];
               key = std::min(key, kf_combined_key(static_cast<short>(sdfs[k]),
                                                   kf_combined_voxel_id_of(slot, local0 + k)));
-            }
+            });
           }
         }
         if (rgb != nullptr) {
           hn::Store(pixel, di, pixels);
           hn::Store(eta, df, etas);
-          for (std::uint64_t bits = mask_bits(df, accept); bits != 0; bits &= bits - 1) {
-            const int k = static_cast<int>(hwy::Num0BitsBelowLS1Bit_Nonzero64(bits));
-            fuse_color(in, rgb, local0 + k, pixels[k], etas[k]);
-          }
+          for_each_lane(accept,
+                        [&](int k) { fuse_color(in, rgb, local0 + k, pixels[k], etas[k]); });
         }
       }
     }

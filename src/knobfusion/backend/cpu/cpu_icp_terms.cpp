@@ -10,46 +10,13 @@
 #include <cstring>
 
 #include "knobfusion/backend/cpu/cpu_icp_terms.hpp"
+#include "knobfusion/backend/lane_ops-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace kf::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 namespace {
-
-// AVX-512's vcompressps (register form); elsewhere a table and a permutation.
-#undef KF_NATIVE_COMPRESS32
-#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
-#define KF_NATIVE_COMPRESS32 1
-#else
-#define KF_NATIVE_COMPRESS32 0
-#endif
-
-using DF = hn::ScalableTag<float>;
-using DI = hn::RebindToSigned<DF>;
-using VF = hn::Vec<DF>;
-using VI = hn::Vec<DI>;
-using MF = hn::Mask<DF>;
-
-struct V3 {
-  VF x, y, z;
-};
-
-// kf_pose_apply (translate) or kf_pose_rotate, row by row in the scalar's order.
-HWY_INLINE V3 apply(const kf_pose& T, const V3& p, bool translate) {
-  const DF d;
-  const auto row = [&](int r) {
-    VF s = hn::Add(hn::Mul(hn::Set(d, T.m[4 * r]), p.x), hn::Mul(hn::Set(d, T.m[4 * r + 1]), p.y));
-    s = hn::Add(s, hn::Mul(hn::Set(d, T.m[4 * r + 2]), p.z));
-    return translate ? hn::Add(s, hn::Set(d, T.m[4 * r + 3])) : s;
-  };
-  return {row(0), row(1), row(2)};
-}
-
-// kf_dot3.
-HWY_INLINE VF dot(const V3& a, const V3& b) {
-  return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z));
-}
 
 struct F4 {
   VF x, y, z, w;
@@ -90,19 +57,19 @@ HWY_INLINE F4 load_float4(const kf_float4* map, VI index) {
 
 // kf_sample_bilinear / kf_sample_nearest for the lanes of *keep; lanes without a sample (a
 // corner with w <= 0) leave *keep.
-HWY_INLINE V3 sample(MF* keep, const kf_float4* map, int width, VF u, VF v, bool bilinear) {
+HWY_INLINE Vec3 sample(MF* keep, const kf_float4* map, int width, VF u, VF v, bool bilinear) {
   const DF d;
   const DI di;
   const VF zero = hn::Zero(d);
   const VI w = hn::Set(di, width);
-  const auto valid = [&](VI i) { return hn::IfThenElseZero(hn::RebindMask(di, *keep), i); };
+  const auto valid = [&](VI i) { return hn::IfThenElseZero(to_i(*keep), i); };
   if (!bilinear) {
     const VF half = hn::Set(d, 0.5f);
     const VI i = hn::Add(hn::ConvertTo(di, hn::Add(u, half)),
                          hn::Mul(hn::ConvertTo(di, hn::Add(v, half)), w));
     const F4 s = load_float4(map, valid(i));
     *keep = hn::AndNot(hn::Le(s.w, zero), *keep);  // `w <= 0` fails; a NaN w passes
-    return {s.x, s.y, s.z};
+    return {{s.x, s.y, s.z}};
   }
   const VI x0 = hn::ConvertTo(di, hn::Floor(u)), y0 = hn::ConvertTo(di, hn::Floor(v));
   const VF ax = hn::Sub(u, hn::ConvertTo(d, x0)), ay = hn::Sub(v, hn::ConvertTo(d, y0));
@@ -119,66 +86,8 @@ HWY_INLINE V3 sample(MF* keep, const kf_float4* map, int width, VF u, VF v, bool
     for (int k = 1; k < 4; ++k) s = hn::Add(s, hn::Mul(weight[k], corner[k].*c));
     return s;
   };
-  return {blend(&F4::x), blend(&F4::y), blend(&F4::z)};
+  return {{blend(&F4::x), blend(&F4::y), blend(&F4::z)}};
 }
-
-#if !KF_NATIVE_COMPRESS32
-// Row m: the lanes set in mask bits m, in order (then zeros).
-struct CompressTable {
-  static constexpr int kLanes = HWY_MAX_BYTES / sizeof(float);
-  static_assert(kLanes <= 8, "a table of 2^lanes rows");
-  int32_t index[1 << kLanes][kLanes] = {};
-  constexpr CompressTable() {
-    for (int m = 0; m < (1 << kLanes); ++m) {
-      int k = 0;
-      for (int i = 0; i < kLanes; ++i)
-        if ((m >> i) & 1) index[m][k++] = i;
-    }
-  }
-};
-alignas(64) constexpr CompressTable kCompressTable{};
-#endif
-
-// Moves the lanes of a mask to the front of a vector, the same permutation for every vector of
-// a chunk. Highway 1.0's CompressStore would do it, but on AVX2 and SSE4 it rebuilds its lookup
-// table on the stack at every call (GCC copies the non-static constexpr array: 9 copies of 1 KB
-// per chunk took half of the row's time), and on AVX-512 it stores with vcompressps to memory,
-// which Zen 4 microcodes; here a static table (the register form of compress on AVX-512).
-class Compactor {
- public:
-  explicit Compactor(MF keep) : keep_(keep), count(static_cast<int>(hn::CountTrue(DF(), keep))) {
-#if !KF_NATIVE_COMPRESS32
-    uint8_t bits[8] = {};
-    hn::StoreMaskBits(DF(), keep, bits);
-    index_ = hn::LoadU(DI(), kCompressTable.index[bits[0]]);
-#endif
-  }
-  VF operator()(VF v) const {
-#if KF_NATIVE_COMPRESS32
-    return hn::Compress(v, keep_);
-#else
-    return hn::TableLookupLanes(v, hn::IndicesFromVec(DF(), index_));
-#endif
-  }
-  // x0 + the lane of each accepted lane, compacted.
-  VI lane_indices(int x0) const {
-#if KF_NATIVE_COMPRESS32
-    const DI di;
-    return hn::Compress(hn::Iota(di, x0), hn::RebindMask(di, keep_));
-#else
-    return hn::Add(hn::Set(DI(), x0), index_);
-#endif
-  }
-
- private:
-  MF keep_;
-#if !KF_NATIVE_COMPRESS32
-  VI index_;
-#endif
-
- public:
-  const int count;
-};
 
 }  // namespace
 
@@ -225,39 +134,35 @@ void RowTermsLanes(const IcpTermInputs& in, int y, IcpRowTerms& out) {
     MF keep = hn::Gt(depth, zero);  // !(d > 0) has no reading
     if (hn::AllFalse(d, keep)) continue;
     // = kf_backproject, its divisions done once per column and row.
-    const V3 p_C{hn::Mul(hn::LoadU(d, rp), depth), hn::Mul(ray_y, depth), depth};
+    const Vec3 p_C{{hn::Mul(hn::LoadU(d, rp), depth), hn::Mul(ray_y, depth), depth}};
     // kf_icp_point_term, lane by lane.
-    const V3 p_W = apply(in.T_W_C, p_C, true);
-    const V3 p_V = apply(in.T_V_W, p_W, true);
-    keep = hn::AndNot(hn::Le(p_V.z, zero), keep);  // kf_project: z <= 0 fails
-    const VF inv_z = hn::Div(one, p_V.z);
-    const VF u =
-        hn::Add(hn::Mul(hn::Mul(hn::Set(d, in.K_V.fx), p_V.x), inv_z), hn::Set(d, in.K_V.cx));
-    const VF v =
-        hn::Add(hn::Mul(hn::Mul(hn::Set(d, in.K_V.fy), p_V.y), inv_z), hn::Set(d, in.K_V.cy));
+    const Vec3 p_W = pose_apply(in.T_W_C, p_C);
+    const Vec3 p_V = pose_apply(in.T_V_W, p_W);
+    keep = hn::AndNot(hn::Le(p_V.v[2], zero), keep);  // kf_project: z <= 0 fails
+    const auto [u, v] = project(LaneIntrinsics(in.K_V), p_V);
     // The 2x2 footprint inside the map (ordered compares: a NaN fails, before it is an index).
     keep = hn::And(keep, hn::And(hn::And(hn::Ge(u, zero), hn::Ge(v, zero)),
                                  hn::And(hn::Le(u, max_u), hn::Le(v, max_v))));
     if (hn::AllFalse(d, keep)) continue;
-    const V3 q_W =
+    const Vec3 q_W =
         sample(&keep, in.model_points_W, in.K_V.width, u, v, params.interpolate_points != 0);
-    V3 n_W = sample(&keep, in.model_normals_W, in.K_V.width, u, v, params.interpolate_normals != 0);
+    Vec3 n_W =
+        sample(&keep, in.model_normals_W, in.K_V.width, u, v, params.interpolate_normals != 0);
     if (params.interpolate_normals) {  // kf_normalize3
-      const VF len = hn::Sqrt(dot(n_W, n_W));
+      const VF len = length3(n_W);
       const MF positive = hn::Gt(len, zero);
       const VF inv = hn::Div(one, len);
-      n_W = {hn::IfThenElse(positive, hn::Mul(n_W.x, inv), n_W.x),
-             hn::IfThenElse(positive, hn::Mul(n_W.y, inv), n_W.y),
-             hn::IfThenElse(positive, hn::Mul(n_W.z, inv), n_W.z)};
+      for (VF& c : n_W.v) c = hn::IfThenElse(positive, hn::Mul(c, inv), c);
     }
-    const V3 diff{hn::Sub(p_W.x, q_W.x), hn::Sub(p_W.y, q_W.y), hn::Sub(p_W.z, q_W.z)};
+    Vec3 diff;
+    for (int a = 0; a < 3; ++a) diff.v[a] = hn::Sub(p_W.v[a], q_W.v[a]);
     // `> threshold` fails; a NaN distance passes, as in the scalar.
-    keep = hn::AndNot(hn::Gt(dot(diff, diff), hn::Set(d, params.dist_sq_threshold_m2)), keep);
+    keep = hn::AndNot(hn::Gt(dot3(diff, diff), hn::Set(d, params.dist_sq_threshold_m2)), keep);
     if (np != nullptr) {  // the normal gate, where the depth normal is known (w > 0)
       F4 nc;
       hn::LoadInterleaved4(d, &np->x, nc.x, nc.y, nc.z, nc.w);
       const MF has = hn::And(keep, hn::Gt(nc.w, zero));
-      const VF cos = dot(apply(in.T_W_C, V3{nc.x, nc.y, nc.z}, false), n_W);
+      const VF cos = dot3(pose_rotate(in.T_W_C, Vec3{{nc.x, nc.y, nc.z}}), n_W);
       keep = hn::AndNot(hn::And(has, hn::Lt(cos, hn::Set(d, params.min_normal_cos))), keep);
     }
     if (hn::AllFalse(d, keep)) continue;
@@ -265,31 +170,29 @@ void RowTermsLanes(const IcpTermInputs& in, int y, IcpRowTerms& out) {
     // r = n_W . diff.
     const float* m = in.T_W_C.m;
     const auto column = [&](int c) {
-      return hn::Add(
-          hn::Add(hn::Mul(hn::Set(d, m[c]), n_W.x), hn::Mul(hn::Set(d, m[4 + c]), n_W.y)),
-          hn::Mul(hn::Set(d, m[8 + c]), n_W.z));
+      return hn::Add(pose_row_xy(hn::Set(d, m[c]), hn::Set(d, m[4 + c]), n_W.v[0], n_W.v[1]),
+                     hn::Mul(hn::Set(d, m[8 + c]), n_W.v[2]));
     };
-    const V3 n_Cm{column(0), column(1), column(2)};
-    const VF J[6] = {n_Cm.x,
-                     n_Cm.y,
-                     n_Cm.z,
-                     hn::Sub(hn::Mul(p_C.y, n_Cm.z), hn::Mul(p_C.z, n_Cm.y)),
-                     hn::Sub(hn::Mul(p_C.z, n_Cm.x), hn::Mul(p_C.x, n_Cm.z)),
-                     hn::Sub(hn::Mul(p_C.x, n_Cm.y), hn::Mul(p_C.y, n_Cm.x))};
-    const VF r = dot(n_W, diff);
+    const VF n_Cx = column(0), n_Cy = column(1), n_Cz = column(2);
+    const VF J[6] = {n_Cx,
+                     n_Cy,
+                     n_Cz,
+                     hn::Sub(hn::Mul(p_C.v[1], n_Cz), hn::Mul(p_C.v[2], n_Cy)),
+                     hn::Sub(hn::Mul(p_C.v[2], n_Cx), hn::Mul(p_C.v[0], n_Cz)),
+                     hn::Sub(hn::Mul(p_C.v[0], n_Cy), hn::Mul(p_C.v[1], n_Cx))};
+    const VF r = dot3(n_W, diff);
     VF w = one;  // kf_huber_weight: a <= delta ? 1 : delta / a
     if (in.huber_delta_m > 0.0f) {
       const VF delta = hn::Set(d, in.huber_delta_m), a = hn::Abs(r);
       w = hn::IfThenElse(hn::Le(a, delta), one, hn::Div(delta, a));
     }
     // The accepted lanes, compacted (whole vectors are stored: the row's padding has room).
-    const Compactor compact(keep);
+    const Compressor<> compact(keep);
     const int k = out.count;
-    hn::StoreU(compact.lane_indices(x0), di, out.x.data() + k);
-    for (int i = 0; i < 6; ++i) hn::StoreU(compact(J[i]), d, out.J[i].data() + k);
-    hn::StoreU(compact(r), d, out.r.data() + k);
-    hn::StoreU(compact(w), d, out.w.data() + k);
-    out.count += compact.count;
+    compact.store(hn::Iota(di, x0), di, out.x.data() + k);  // x0 + the lane: the pixel
+    for (int i = 0; i < 6; ++i) compact.store(J[i], d, out.J[i].data() + k);
+    compact.store(r, d, out.r.data() + k);
+    out.count += static_cast<int>(compact.store(w, d, out.w.data() + k));
   }
 }
 

@@ -35,13 +35,13 @@ struct Spill {
 
 // VoxelReader::interpolated at p for the lanes of `lanes` (b / ptr: a block and its pool
 // index per lane, see interpolated_lanes); other lanes keep sdf.
-VF interpolated(M lanes, const Vec3& p, const VI b[3], VI ptr, const BlockLookup& lookup,
+VF interpolated(MF lanes, const Vec3& p, const VI b[3], VI ptr, const BlockLookup& lookup,
                 const kf_voxel* voxels, VF sdf) {
   return hn::IfThenElse(lanes, interpolated_lanes(lanes, p, b, ptr, lookup, voxels), sdf);
 }
 
 // ray_finish for the lanes of `lanes`: writes out[pixel] = (p_W, 1).
-void finish(M lanes, Vec3 p, const Vec3& d, VF sdf, VI pixel, const BlockLookup& lookup,
+void finish(MF lanes, Vec3 p, const Vec3& d, VF sdf, VI pixel, const BlockLookup& lookup,
             const kf_voxel* voxels, kf_map_params params, kf_ray_knobs knobs, Float4* out) {
   const DF df;
   const DI di;
@@ -59,7 +59,7 @@ void finish(M lanes, Vec3 p, const Vec3& d, VF sdf, VI pixel, const BlockLookup&
     if (knobs.interpolate) {
       sdf = interpolated(lanes, p, b, ptr, lookup, voxels, sdf);
     } else {
-      const M found = hn::And(lanes, to_f(hn::Gt(ptr, hn::Set(di, -1))));
+      const MF found = hn::And(lanes, to_f(hn::Gt(ptr, hn::Set(di, -1))));
       sdf = gather_sdf(found, voxel_index(ptr, local_index(v)), voxels);
     }
     p = advance(p, d, hn::Mul(sdf, mu));
@@ -81,7 +81,7 @@ struct Hits {
   std::vector<int32_t> pixel;
   int count = 0;
 
-  // Empties the list, with room for `rays` hits and a vector of slack (compress_store writes
+  // Empties the list, with room for `rays` hits and a vector of slack (Compressor::store writes
   // a whole vector). The arrays keep their size between marches: allocating and
   // clearing them for every row of tiles made BM_Raycast 4 % slower.
   void reset(std::size_t rays) {
@@ -91,14 +91,15 @@ struct Hits {
     }
     count = 0;
   }
-  void add(M lanes, const Vec3& p, const Vec3& d, VF sdf, VI where) {
+  void add(MF lanes, const Vec3& p, const Vec3& d, VF sdf, VI where) {
     const DF df;
+    const Compressor<> compress(lanes);
     for (int a = 0; a < 3; ++a) {
-      compress_store(p.v[a], lanes, df, f[a].data() + count);
-      compress_store(d.v[a], lanes, df, f[3 + a].data() + count);
+      compress.store(p.v[a], df, f[a].data() + count);
+      compress.store(d.v[a], df, f[3 + a].data() + count);
     }
-    compress_store(sdf, lanes, df, f[6].data() + count);
-    count += static_cast<int>(compress_store(where, lanes, DI(), pixel.data() + count));
+    compress.store(sdf, df, f[6].data() + count);
+    count += static_cast<int>(compress.store(where, DI(), pixel.data() + count));
   }
 };
 
@@ -123,7 +124,7 @@ struct LaneGroup {
   VI cached[3], ptr, pixel;
   VI v[3];  // the nearest voxel (look_up -> read_nearest)
   VF nearest_sdf;
-  M active, seen, found;  // seen: kf_cast_ray's seen_positive
+  MF active, seen, found;  // seen: kf_cast_ray's seen_positive
 
   LaneGroup() {
     const DF df;
@@ -151,21 +152,22 @@ struct LaneGroup {
     const int kept = static_cast<int>(hn::CountTrue(df, active));
     if (kept == lanes || m.next >= n) return;
     const int take = std::min(lanes - kept, n - m.next);
-    const M first_kept = hn::FirstN(df, static_cast<std::size_t>(kept));
+    const MF first_kept = hn::FirstN(df, static_cast<std::size_t>(kept));
     if (kept != 0) {
+      const Compressor<> compress(active);
       for (int a = 0; a < 3; ++a) {
-        p.v[a] = compress(p.v[a], active);
-        d.v[a] = compress(d.v[a], active);
+        p.v[a] = compress(p.v[a]);
+        d.v[a] = compress(d.v[a]);
       }
-      t = compress(t, active);
-      len = compress(len, active);
-      pixel = compress(pixel, active);
-      seen = hn::And(first_kept, hn::MaskFromVec(compress(hn::VecFromMask(df, seen), active)));
+      t = compress(t);
+      len = compress(len);
+      pixel = compress(pixel);
+      seen = hn::And(first_kept, hn::MaskFromVec(compress(hn::VecFromMask(df, seen))));
     }
     // Lane l >= kept takes ray next + l - kept: a load at next - kept (>= 0, each kept lane
     // holds a ray started before next); the lanes past the queue's end read its slack.
     const std::size_t at = static_cast<std::size_t>(m.next - kept);
-    const M fill = hn::AndNot(first_kept, hn::FirstN(df, static_cast<std::size_t>(kept + take)));
+    const MF fill = hn::AndNot(first_kept, hn::FirstN(df, static_cast<std::size_t>(kept + take)));
     const hn::Mask<DI> fill_i = to_i(fill);
     const RayQueue& q = m.queue;
     p.v[0] = hn::IfThenElse(fill, hn::LoadU(df, q.sx.data() + at), p.v[0]);
@@ -191,7 +193,7 @@ struct LaneGroup {
   HWY_INLINE void look_up(MarchShared& m) {
     const VF half = hn::Set(DF(), 0.5f);
     VI b[3];
-    M moved = no_lanes();
+    MF moved = no_lanes();
     for (int a = 0; a < 3; ++a) {
       v[a] = floor_to_int(hn::Add(p.v[a], half));
       b[a] = block_of(v[a]);
@@ -216,9 +218,9 @@ struct LaneGroup {
     const VF half = hn::Set(df, 0.5f), zero = hn::Zero(df);
     VF sdf = nearest_sdf;
     // Lanes that finish this iteration (all active ones but those left waiting below).
-    M stepping = active;
+    MF stepping = active;
     if (m.knobs.interpolate) {
-      const M near_surface =
+      const MF near_surface =
           hn::And(found, hn::And(hn::Le(sdf, hn::Set(df, 0.1f)), hn::Ge(sdf, hn::Set(df, -0.5f))));
       if (!hn::AllFalse(df, near_surface)) {
         // Trilinear reads pay off in batches: lanes that need one wait (same position, so the
@@ -231,8 +233,8 @@ struct LaneGroup {
           stepping = hn::AndNot(near_surface, stepping);
       }
     }
-    const M solid = hn::And(stepping, hn::And(found, hn::Le(sdf, zero)));
-    const M hit = hn::And(solid, seen);
+    const MF solid = hn::And(stepping, hn::And(found, hn::Le(sdf, zero)));
+    const MF hit = hn::And(solid, seen);
     seen = hn::Or(seen, hn::AndNot(solid, stepping));
     if (!hn::AllFalse(df, hit)) {
       m.hits.add(hit, p, d, sdf, pixel);
@@ -241,7 +243,7 @@ struct LaneGroup {
     }
     // Step: max(sdf * mu, 1) voxels in an allocated block, else to just past the block's face.
     VF step = lane_fmax(hn::Mul(sdf, hn::Set(df, mu_in_voxels(m.params))), hn::Set(df, 1.0f));
-    const M unallocated = hn::AndNot(found, stepping);
+    const MF unallocated = hn::AndNot(found, stepping);
     if (!hn::AllFalse(df, unallocated)) {
       Vec3 q;
       for (int a = 0; a < 3; ++a) q.v[a] = hn::Add(p.v[a], half);
@@ -250,7 +252,7 @@ struct LaneGroup {
     const Vec3 moved_on = advance(p, d, step);
     for (int a = 0; a < 3; ++a) p.v[a] = hn::IfThenElse(stepping, moved_on.v[a], p.v[a]);
     t = hn::IfThenElse(stepping, hn::Add(t, step), t);
-    const M missed = hn::AndNot(hn::Lt(t, len), stepping);
+    const MF missed = hn::AndNot(hn::Lt(t, len), stepping);
     if (!hn::AllFalse(df, missed)) {
       alignas(64) int32_t where[kMaxLanes];
       hn::Store(pixel, DI(), where);
@@ -288,7 +290,7 @@ void MarchRaysLanes(const RayQueue& queue, const BlockLookup& lookup, const kf_v
   }
   const int lanes = static_cast<int>(hn::Lanes(df));
   for (int k = 0; k < hits.count; k += lanes) {
-    const M m = hn::FirstN(df, static_cast<std::size_t>(hits.count - k));
+    const MF m = hn::FirstN(df, static_cast<std::size_t>(hits.count - k));
     Vec3 p, d;
     for (int a = 0; a < 3; ++a) {
       p.v[a] = hn::LoadU(df, hits.f[a].data() + k);

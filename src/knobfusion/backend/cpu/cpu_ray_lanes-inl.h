@@ -18,132 +18,34 @@
 #include <hwy/highway.h>
 
 #include <cstdint>
-#include <cstring>
-#include <type_traits>
 
 #include "knobfusion/backend/cpu/cpu_ray_march.hpp"
+#include "knobfusion/backend/lane_ops-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace kf::cpu::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-using DF = hn::ScalableTag<float>;
-using DI = hn::RebindToSigned<DF>;
-using DU = hn::RebindToUnsigned<DF>;
-using VF = hn::Vec<DF>;
-using VI = hn::Vec<DI>;
-// One mask type for float and int lanes (the same lanes): int compares are rebound to it.
-using M = hn::Mask<DF>;
-
-// The most lanes of this target (a compile-time bound for lane arrays).
-inline constexpr int kMaxLanes = static_cast<int>(HWY_LANES(float));
-static_assert(kMaxLanes <= 32, "mask bits are kept in a uint32_t");
-
-struct Vec3 {
-  VF v[3];
-};
-
-// No lane (Highway 1.0.3 has no MaskFalse).
-HWY_INLINE M no_lanes() {
-  return hn::MaskFromVec(hn::Zero(DF()));
-}
-
-HWY_INLINE M to_f(hn::Mask<DI> m) {
-  return hn::RebindMask(DF(), m);
-}
-HWY_INLINE hn::Mask<DI> to_i(M m) {
-  return hn::RebindMask(DI(), m);
-}
-
-// The mask as bits, lane l in bit l (for the lanes that take a scalar path).
-HWY_INLINE uint32_t mask_bits(M m) {
-  uint8_t bytes[8] = {};
-  hn::StoreMaskBits(DF(), m, bytes);
-  uint32_t bits;
-  std::memcpy(&bits, bytes, sizeof bits);
-  return bits;
-}
-HWY_INLINE M mask_from_bits(uint32_t bits) {
-  uint8_t bytes[8] = {};
-  std::memcpy(bytes, &bits, sizeof bits);
-  return hn::LoadMaskBits(DF(), bytes);
-}
-
-// Compress (the lanes of `m` first, in lane order) by a table of lane orders, one per mask
-// (Highway 1.0.3's own Compress on AVX2 / SSE4 copies its 1 KB table onto the stack at every
-// call with GCC 12: BM_RaycastO3 on AVX2 was no faster than the scalar march).
-template <int kLanes>
-struct CompressTable {
-  // Lane order for each mask: per lane its source lane (kLanes > 4, for TableLookupLanes) or
-  // its 4 source bytes (kLanes == 4, for TableLookupBytes).
-  static constexpr int kEntry = kLanes == 4 ? 16 : kLanes;
-  using Index = std::conditional_t<kLanes == 4, uint8_t, int32_t>;
-  alignas(64) Index order[1 << kLanes][kEntry] = {};
-  constexpr CompressTable() {
-    for (int m = 0; m < (1 << kLanes); ++m) {
-      int k = 0;
-      for (int pass = 0; pass < 2; ++pass)  // the lanes of m, then the others
-        for (int l = 0; l < kLanes; ++l)
-          if (((m >> l) & 1) == (pass == 0 ? 1 : 0)) {
-            if constexpr (kLanes == 4) {
-              for (int b = 0; b < 4; ++b) order[m][4 * k + b] = static_cast<Index>(4 * l + b);
-            } else {
-              order[m][k] = l;
-            }
-            ++k;
-          }
-    }
-  }
-};
-template <int kLanes>
-inline constexpr CompressTable<kLanes> kCompressTable{};
-
-template <class V>
-HWY_INLINE V compress(V v, M m) {
-  const hn::DFromV<V> d;
-#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-  return hn::Compress(v, hn::RebindMask(d, m));  // vcompress into a register: cheap
-#else
-  if constexpr (kMaxLanes == 4 || kMaxLanes == 8) {
-    const auto& row = kCompressTable<kMaxLanes>.order[mask_bits(m)];
-    if constexpr (kMaxLanes == 4) {
-      const hn::Repartition<uint8_t, decltype(d)> d8;
-      return hn::BitCast(d, hn::TableLookupBytes(hn::BitCast(d8, v), hn::Load(d8, row)));
-    } else {
-      return hn::TableLookupLanes(v, hn::IndicesFromVec(d, hn::Load(DI(), row)));
-    }
-  } else {
-    return hn::Compress(v, hn::RebindMask(d, m));
-  }
-#endif
-}
-
-// CompressStore: the lanes of `m` stored to p in lane order (and whatever lanes after them,
-// up to a whole vector); returns their count. A compress into a register and a plain store
-// (AVX-512's compress-to-memory, Highway's CompressStore there, is microcoded on AMD Zen 4).
-template <class D, class V>
-HWY_INLINE std::size_t compress_store(V v, M m, D d, hn::TFromD<D>* p) {
-  hn::StoreU(compress(v, m), d, p);
-  return hn::CountTrue(DF(), m);
-}
-
-template <class Fn>
-HWY_INLINE void for_each_lane(M m, Fn&& fn) {
-  for (uint32_t bits = mask_bits(m); bits != 0; bits &= bits - 1) fn(__builtin_ctz(bits));
-}
-
-// kf_host_fmin / kf_host_fmax: (a < b || b != b) ? a : b, and the same with >.
-HWY_INLINE VF lane_fmin(VF a, VF b) {
-  return hn::IfThenElse(hn::Or(hn::Lt(a, b), hn::IsNaN(b)), a, b);
-}
-HWY_INLINE VF lane_fmax(VF a, VF b) {
-  return hn::IfThenElse(hn::Or(hn::Gt(a, b), hn::IsNaN(b)), a, b);
-}
-
-// The scalar a != b (true for NaN): Highway's Ne is the ordered compare on some targets.
-HWY_INLINE M lane_ne(VF a, VF b) {
-  return hn::Not(hn::Eq(a, b));
-}
+// The shared lane helpers (lane_ops-inl.h).
+using kf::HWY_NAMESPACE::Compressor;
+using kf::HWY_NAMESPACE::DF;
+using kf::HWY_NAMESPACE::DI;
+using kf::HWY_NAMESPACE::DU;
+using kf::HWY_NAMESPACE::for_each_lane;
+using kf::HWY_NAMESPACE::kMaxLanes;
+using kf::HWY_NAMESPACE::lane_fmax;
+using kf::HWY_NAMESPACE::lane_fmin;
+using kf::HWY_NAMESPACE::lane_ne;
+using kf::HWY_NAMESPACE::length3;
+using kf::HWY_NAMESPACE::MF;
+using kf::HWY_NAMESPACE::no_lanes;
+using kf::HWY_NAMESPACE::pose_apply;
+using kf::HWY_NAMESPACE::sdf_to_float;
+using kf::HWY_NAMESPACE::to_f;
+using kf::HWY_NAMESPACE::to_i;
+using kf::HWY_NAMESPACE::Vec3;
+using kf::HWY_NAMESPACE::VF;
+using kf::HWY_NAMESPACE::VI;
 
 // p + d * s (kf_add3(p, kf_scale3(d, s))).
 HWY_INLINE Vec3 advance(const Vec3& p, const Vec3& d, VF s) {
@@ -174,7 +76,7 @@ HWY_INLINE VF block_exit_distance(const Vec3& q, const Vec3& d) {
 // separately (as the OpenCL RayVector form); lanes whose bucket holds another block with a
 // chain behind it, or whose coordinates do not fit the entries' shorts, take the scalar
 // kf_find_block.
-HWY_INLINE VI find_blocks_hashed(M lanes, const VI b[3], const kf_hash_entry* entries,
+HWY_INLINE VI find_blocks_hashed(MF lanes, const VI b[3], const kf_hash_entry* entries,
                                  kf_map_params params) {
   static_assert(sizeof(kf_hash_entry) == 16, "four 32-bit words per entry");
   const DI di;
@@ -191,18 +93,18 @@ HWY_INLINE VI find_blocks_hashed(M lanes, const VI b[3], const kf_hash_entry* en
   const VI zp = hn::GatherIndex(di, words, hn::Add(word, hn::Set(di, 1)));
   const VI offset = hn::GatherIndex(di, words, hn::Add(word, hn::Set(di, 2)));
   const VI ptr = hn::GatherIndex(di, words, hn::Add(word, hn::Set(di, 3)));
-  M in_range = lanes;
+  MF in_range = lanes;
   for (int a = 0; a < 3; ++a)
     in_range =
         hn::And(in_range,
                 to_f(hn::And(hn::Gt(b[a], hn::Set(di, -32769)), hn::Lt(b[a], hn::Set(di, 32768)))));
   const VI key_xy = hn::Or(hn::And(b[0], lo16), hn::ShiftLeft<16>(b[1]));
-  const M same = hn::And(
+  const MF same = hn::And(
       in_range,
       to_f(hn::And(hn::And(hn::Eq(xy, key_xy), hn::Eq(hn::And(zp, lo16), hn::And(b[2], lo16))),
                    hn::Gt(ptr, none))));
   VI out = hn::IfThenElse(to_i(same), ptr, none);
-  const M chained = hn::And(
+  const MF chained = hn::And(
       lanes, hn::Or(hn::Not(in_range), hn::AndNot(same, to_f(hn::Gt(offset, hn::Zero(di))))));
   if (!hn::AllFalse(DF(), chained)) {
     alignas(64) int32_t coords[3][kMaxLanes], found[kMaxLanes];
@@ -218,13 +120,13 @@ HWY_INLINE VI find_blocks_hashed(M lanes, const VI b[3], const kf_hash_entry* en
 
 // kf_find_block for the lanes of `lanes` (elsewhere -1), from the grid when there is one:
 // lanes outside its box are not allocated, those inside read their cell (BlockGrid::cell_of).
-HWY_INLINE VI find_blocks(M lanes, const VI b[3], const BlockLookup& lookup) {
+HWY_INLINE VI find_blocks(MF lanes, const VI b[3], const BlockLookup& lookup) {
   const BlockGrid& g = lookup.grid;
   if (g.cells == nullptr) return find_blocks_hashed(lanes, b, lookup.entries, lookup.params);
   const DI di;
   const DU du;
   VI rel[3];
-  M inside = lanes;
+  MF inside = lanes;
   for (int a = 0; a < 3; ++a) {
     rel[a] = hn::Sub(b[a], hn::Set(di, g.origin[a]));
     // Unsigned: negative offsets are outside too.
@@ -241,15 +143,12 @@ HWY_INLINE VI find_blocks(M lanes, const VI b[3], const BlockLookup& lookup) {
 
 // kf_voxel's sdf (its low 16 bits) of the voxels at `index` (in voxels) for the lanes of
 // `lanes`, the empty voxel's elsewhere; then kf_sdf_to_float.
-HWY_INLINE VF gather_sdf(M lanes, VI index, const kf_voxel* voxels) {
-  static_assert(sizeof(kf_voxel) == 4, "one 32-bit word per voxel, sdf in its low half");
+HWY_INLINE VF gather_sdf(MF lanes, VI index, const kf_voxel* voxels) {
   const DI di;
   const hn::Mask<DI> in = to_i(lanes);
   const VI word =
       hn::GatherIndex(di, reinterpret_cast<const int32_t*>(voxels), hn::IfThenElseZero(in, index));
-  const VI raw = hn::IfThenElse(in, word, hn::Set(di, KF_SDF_EMPTY));
-  return hn::Mul(hn::ConvertTo(DF(), hn::ShiftRight<16>(hn::ShiftLeft<16>(raw))),
-                 hn::Set(DF(), 1.0f / KF_SDF_SCALE));
+  return sdf_to_float(hn::IfThenElse(in, word, hn::Set(di, KF_SDF_EMPTY)));
 }
 
 // VoxelReader::local_index: (v & 7) + 8 (v & 7) + 64 (v & 7).
@@ -286,14 +185,14 @@ HWY_INLINE VF trilinear(const VF s[8], const VF a[3]) {
 // `cached_ptr` are a block and its pool index per lane (any block: used when it is the block
 // of floor(p), else looked up); the neighbouring blocks a lane's voxels reach into are looked
 // up for the lanes that need them.
-HWY_INLINE VF interpolated_lanes(M lanes, const Vec3& p, const VI cached[3], VI cached_ptr,
+HWY_INLINE VF interpolated_lanes(MF lanes, const Vec3& p, const VI cached[3], VI cached_ptr,
                                  const BlockLookup& lookup, const kf_voxel* voxels) {
   const DF df;
   const DI di;
   const VI seven = hn::Set(di, KF_BLOCK_SIZE - 1), one = hn::Set(di, 1);
   VF a[3];
   VI v[3], base[3];
-  M straddle[3], other = no_lanes();
+  MF straddle[3], other = no_lanes();
   for (int i = 0; i < 3; ++i) {
     const VF f = hn::Floor(p.v[i]);
     v[i] = hn::ConvertTo(di, f);
@@ -308,7 +207,7 @@ HWY_INLINE VF interpolated_lanes(M lanes, const Vec3& p, const VI cached[3], VI 
                ? cached_ptr
                : hn::IfThenElse(to_i(other), find_blocks(other, base, lookup), cached_ptr);
   for (int o = 1; o < 8; ++o) {
-    M need = lanes;
+    MF need = lanes;
     VI b[3];
     for (int i = 0; i < 3; ++i) {
       const bool step = (o >> i) & 1;
@@ -327,12 +226,12 @@ HWY_INLINE VF interpolated_lanes(M lanes, const Vec3& p, const VI cached[3], VI 
     VI corner_ptr = ptr[0];
     for (int o = 1; o < 8; ++o) {
       if ((o & ~c) != 0) continue;  // a step the corner does not take
-      M m = lanes;
+      MF m = lanes;
       for (int i = 0; i < 3; ++i)
         if ((c >> i) & 1) m = ((o >> i) & 1) ? hn::And(m, straddle[i]) : hn::AndNot(straddle[i], m);
       if (!hn::AllFalse(df, m)) corner_ptr = hn::IfThenElse(to_i(m), ptr[o], corner_ptr);
     }
-    const M read = hn::And(lanes, to_f(hn::Gt(corner_ptr, hn::Set(di, -1))));
+    const MF read = hn::And(lanes, to_f(hn::Gt(corner_ptr, hn::Set(di, -1))));
     s[c] = gather_sdf(read, voxel_index(corner_ptr, local_index(w)), voxels);
   }
   return trilinear(s, a);

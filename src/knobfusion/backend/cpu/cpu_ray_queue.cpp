@@ -18,7 +18,7 @@ namespace kf::cpu::HWY_NAMESPACE {
 // queueing nothing, when the rectangle is too large for the lanes' float pixel coordinates.
 bool QueueRaysLanes(RayQueue& queue, kf_map_params params, kf_pose T_W_C, kf_intrinsics K, int x0,
                     int x1, int y0, int y1, float z_start, float z_end, Float4* out) {
-  static_assert(kMaxLanes <= kQueueSlack, "compress_store writes a whole vector");
+  static_assert(kMaxLanes <= kQueueSlack, "Compressor::store writes a whole vector");
   const DF df;
   const DI di;
   const int w = x1 - x0, n = w * (y1 - y0);
@@ -31,17 +31,6 @@ bool QueueRaysLanes(RayQueue& queue, kf_map_params params, kf_pose T_W_C, kf_int
   const VF cx = hn::Set(df, K.cx), cy = hn::Set(df, K.cy);
   const VF fx = hn::Set(df, K.fx), fy = hn::Set(df, K.fy);
   const VF iv = hn::Set(df, inv_voxel), zero = hn::Zero(df);
-  // kf_pose_apply: ((m0 x + m1 y) + m2 z) + m3.
-  auto apply = [&](const Vec3& p_C) {
-    Vec3 p_W;
-    for (int r = 0; r < 3; ++r) {
-      const float* m = T_W_C.m + 4 * r;
-      VF acc = hn::Add(hn::Mul(hn::Set(df, m[0]), p_C.v[0]), hn::Mul(hn::Set(df, m[1]), p_C.v[1]));
-      acc = hn::Add(acc, hn::Mul(hn::Set(df, m[2]), p_C.v[2]));
-      p_W.v[r] = hn::Add(acc, hn::Set(df, m[3]));
-    }
-    return p_W;
-  };
   const VI lane = hn::Iota(di, 0);
   const VF inv_w = hn::Set(df, 1.0f / static_cast<float>(w));
   const VI wi = hn::Set(di, w);
@@ -49,7 +38,7 @@ bool QueueRaysLanes(RayQueue& queue, kf_map_params params, kf_pose T_W_C, kf_int
   float* const to_start[3] = {queue.sx.data(), queue.sy.data(), queue.sz.data()};
   float* const to_dir[3] = {queue.dx.data(), queue.dy.data(), queue.dz.data()};
   for (int k = 0; k < n; k += lanes_n) {
-    const M lanes = hn::FirstN(df, static_cast<std::size_t>(n - k));
+    const MF lanes = hn::FirstN(df, static_cast<std::size_t>(n - k));
     const VI index = hn::Add(hn::Set(di, k), lane);
     const VI row =
         hn::ConvertTo(di, hn::Mul(hn::Add(hn::ConvertTo(df, index), hn::Set(df, 0.5f)), inv_w));
@@ -58,29 +47,27 @@ bool QueueRaysLanes(RayQueue& queue, kf_map_params params, kf_pose T_W_C, kf_int
     // kf_backproject(K, u, v, z): ((u - cx) / fx * z, (v - cy) / fy * z, z).
     const VF rx = hn::Div(hn::Sub(hn::ConvertTo(df, xi), cx), fx);
     const VF ry = hn::Div(hn::Sub(hn::ConvertTo(df, yi), cy), fy);
-    const Vec3 s_W = apply({{hn::Mul(rx, zs), hn::Mul(ry, zs), zs}});
-    const Vec3 e_W = apply({{hn::Mul(rx, ze), hn::Mul(ry, ze), ze}});
+    const Vec3 s_W = pose_apply(T_W_C, {{hn::Mul(rx, zs), hn::Mul(ry, zs), zs}});
+    const Vec3 e_W = pose_apply(T_W_C, {{hn::Mul(rx, ze), hn::Mul(ry, ze), ze}});
     Vec3 start, diff;
     for (int a = 0; a < 3; ++a) {
       start.v[a] = hn::Mul(s_W.v[a], iv);
       diff.v[a] = hn::Sub(hn::Mul(e_W.v[a], iv), start.v[a]);
     }
-    // kf_length3: sqrt((x x + y y) + z z).
-    const VF length =
-        hn::Sqrt(hn::Add(hn::Add(hn::Mul(diff.v[0], diff.v[0]), hn::Mul(diff.v[1], diff.v[1])),
-                         hn::Mul(diff.v[2], diff.v[2])));
-    const M valid = hn::And(lanes, hn::Gt(length, zero));
+    const VF length = length3(diff);
+    const MF valid = hn::And(lanes, hn::Gt(length, zero));
     const VF inv_length = hn::Div(hn::Set(df, 1.0f), length);
     const VI pixel = hn::Add(xi, hn::Mul(yi, hn::Set(di, K.width)));
-    // The queue's arrays have a vector of slack: compress_store writes whole vectors.
+    // The queue's arrays have a vector of slack: Compressor::store writes whole vectors.
     const int q = queue.count;
+    const Compressor<> compress(valid);
     for (int a = 0; a < 3; ++a) {
-      compress_store(start.v[a], valid, df, to_start[a] + q);
-      compress_store(hn::Mul(diff.v[a], inv_length), valid, df, to_dir[a] + q);
+      compress.store(start.v[a], df, to_start[a] + q);
+      compress.store(hn::Mul(diff.v[a], inv_length), df, to_dir[a] + q);
     }
-    compress_store(length, valid, df, queue.length.data() + q);
-    queue.count += static_cast<int>(compress_store(pixel, valid, di, queue.pixel.data() + q));
-    if (const M none = hn::AndNot(valid, lanes); !hn::AllFalse(df, none)) {
+    compress.store(length, df, queue.length.data() + q);
+    queue.count += static_cast<int>(compress.store(pixel, di, queue.pixel.data() + q));
+    if (const MF none = hn::AndNot(valid, lanes); !hn::AllFalse(df, none)) {
       alignas(64) int32_t where[kMaxLanes];
       hn::Store(pixel, di, where);
       for_each_lane(none, [&](int l) { out[where[l]] = Float4{}; });
