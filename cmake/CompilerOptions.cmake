@@ -26,3 +26,13 @@ endif()
 # (SVE is left out: no SVE code path is tested or timed yet).
 add_compile_definitions(HWY_DISABLE_PCLMUL_AES
                         "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
+# On aarch64 NEON is the baseline and, SVE left out, the only lane target, so Highway has
+# nothing to dispatch to at run time. Its ARM run-time dispatch (on with GCC on Linux) is turned
+# off (TOOLCHAIN_MISS_SYS_AUXV_H, Highway's own switch) because Highway 1.0.3 (Debian 12) then
+# compiles the NEON target under #pragma GCC target("+crypto"), and code the pragma does not
+# reach, such as the implicit constructor of a struct of vectors, fails with "inlining failed in
+# call to 'always_inline' ...: target specific option mismatch" (fixed in Highway after 1.0.3).
+# NEON stays the static target; nothing that runs changes (scripts/test_aarch64.sh checks it).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64|ARM64")
+  add_compile_definitions(TOOLCHAIN_MISS_SYS_AUXV_H)
+endif()

@@ -68,6 +68,16 @@ void apply(SimdTarget t) {
   g_selected.store(true);
 }
 
+// Caller holds g_mutex. runs_here clears Highway's mask, so a selection is applied again.
+std::vector<SimdTarget> supported_here() {
+  std::vector<SimdTarget> out;
+  for (SimdTarget t : kAll)
+    if (runs_here(t)) out.push_back(t);
+  if (g_selected.load()) apply(g_active.load());
+  return out;
+}
+
+// Caller holds g_mutex.
 SimdTarget parse(std::string_view name) {
   if (name.empty() || name == "auto") return best_here();
   for (SimdTarget t : kAll)
@@ -77,7 +87,8 @@ SimdTarget parse(std::string_view name) {
             fmt::format("SIMD target '{}' cannot run here: this {} CPU and build support {}", name,
                         HWY_ARCH_X86 ? "x86-64" : (HWY_ARCH_ARM ? "ARM" : "other"), [] {
                           std::string list;
-                          for (SimdTarget s : supported_simd_targets())
+                          // not supported_simd_targets(): g_mutex is held here
+                          for (SimdTarget s : supported_here())
                             list += (list.empty() ? "" : ", ") + std::string(simd_target_name(s));
                           return list;
                         }()));
@@ -105,11 +116,7 @@ std::string_view simd_target_name(SimdTarget target) {
 
 std::vector<SimdTarget> supported_simd_targets() {
   std::lock_guard lock(g_mutex);
-  std::vector<SimdTarget> out;
-  for (SimdTarget t : kAll)
-    if (runs_here(t)) out.push_back(t);
-  if (g_selected.load()) apply(g_active.load());  // runs_here cleared the mask
-  return out;
+  return supported_here();
 }
 
 void select_simd_target(std::string_view name) {
