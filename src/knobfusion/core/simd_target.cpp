@@ -43,12 +43,20 @@ std::mutex g_mutex;
 std::atomic<bool> g_selected{false};
 std::atomic<SimdTarget> g_active{SimdTarget::kScalar};
 
+// What the CPU (and OS) can run, read once before any selection restricts Highway's mask.
+std::int64_t cpu_targets() {
+  static const std::int64_t targets = [] {
+    hwy::SetSupportedTargetsForTest(0);
+    return hwy::SupportedTargets();
+  }();
+  return targets;
+}
+
+// HWY_TARGETS: what this binary holds code for.
 bool runs_here(SimdTarget t) {
   if (t == SimdTarget::kScalar) return true;
   const std::int64_t h = highway_target(t);
-  // SupportedTargets() is what the CPU (and OS) can run; HWY_TARGETS what this binary holds.
-  hwy::SetSupportedTargetsForTest(0);
-  return h != 0 && (h & HWY_TARGETS) != 0 && (hwy::SupportedTargets() & h) != 0;
+  return h != 0 && (h & HWY_TARGETS) != 0 && (cpu_targets() & h) != 0;
 }
 
 SimdTarget best_here() {
@@ -68,15 +76,6 @@ void apply(SimdTarget t) {
   g_selected.store(true);
 }
 
-// Caller holds g_mutex. runs_here clears Highway's mask, so a selection is applied again.
-std::vector<SimdTarget> supported_here() {
-  std::vector<SimdTarget> out;
-  for (SimdTarget t : kAll)
-    if (runs_here(t)) out.push_back(t);
-  if (g_selected.load()) apply(g_active.load());
-  return out;
-}
-
 // Caller holds g_mutex.
 SimdTarget parse(std::string_view name) {
   if (name.empty() || name == "auto") return best_here();
@@ -87,8 +86,7 @@ SimdTarget parse(std::string_view name) {
             fmt::format("SIMD target '{}' cannot run here: this {} CPU and build support {}", name,
                         HWY_ARCH_X86 ? "x86-64" : (HWY_ARCH_ARM ? "ARM" : "other"), [] {
                           std::string list;
-                          // not supported_simd_targets(): g_mutex is held here
-                          for (SimdTarget s : supported_here())
+                          for (SimdTarget s : supported_simd_targets())
                             list += (list.empty() ? "" : ", ") + std::string(simd_target_name(s));
                           return list;
                         }()));
@@ -115,8 +113,10 @@ std::string_view simd_target_name(SimdTarget target) {
 }
 
 std::vector<SimdTarget> supported_simd_targets() {
-  std::lock_guard lock(g_mutex);
-  return supported_here();
+  std::vector<SimdTarget> out;
+  for (SimdTarget t : kAll)
+    if (runs_here(t)) out.push_back(t);
+  return out;
 }
 
 void select_simd_target(std::string_view name) {
