@@ -89,10 +89,41 @@ HWY_INLINE Vec3 sample(MF* keep, const kf_float4* map, int width, VF u, VF v, bo
   return {{blend(&F4::x), blend(&F4::y), blend(&F4::z)}};
 }
 
+// kf_icp_point_weight(params, r, depth_m), lane by lane (lane_fmin / lane_fmax: KF_FMIN /
+// KF_FMAX with their NaN outcomes).
+HWY_INLINE VF point_weight(const kf_icp_params& params, VF r, VF depth_m) {
+  const DF d;
+  const VF zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  VF w = one;
+  if (params.robust_kernel == KF_ICP_ROBUST_HUBER && !(params.robust_scale_m <= 0.0f)) {
+    const VF delta = hn::Set(d, params.robust_scale_m), a = hn::Abs(r);
+    w = hn::IfThenElse(hn::Le(a, delta), one, hn::Div(delta, a));
+  }
+  if (params.robust_kernel == KF_ICP_ROBUST_TUKEY && !(params.robust_scale_m <= 0.0f)) {
+    const VF t = hn::Div(r, hn::Set(d, params.robust_scale_m));
+    const VF tt = hn::Mul(t, t), s = hn::Sub(one, tt);
+    w = hn::IfThenZeroElse(hn::Ge(tt, one), hn::Mul(s, s));
+  }
+  if (params.depth_weight_far_m > params.depth_weight_near_m) {
+    const VF s = hn::Div(hn::Sub(depth_m, hn::Set(d, params.depth_weight_near_m)),
+                         hn::Set(d, params.depth_weight_far_m - params.depth_weight_near_m));
+    const VF near = hn::Sub(one, lane_fmin(lane_fmax(s, zero), one));
+    w = hn::Mul(w, hn::Mul(near, near));
+  }
+  if (params.noise_ref_depth_m > 0.0f) {
+    // kf_kinect_axial_sigma(z) = 0.0012 + (0.0019 (z - 0.4)) (z - 0.4)
+    const VF dz = hn::Sub(depth_m, hn::Set(d, 0.4f));
+    const VF sigma = hn::Add(hn::Set(d, 0.0012f), hn::Mul(hn::Mul(hn::Set(d, 0.0019f), dz), dz));
+    const VF ratio = hn::Div(hn::Set(d, kf_kinect_axial_sigma(params.noise_ref_depth_m)), sigma);
+    w = hn::Mul(w, lane_fmin(hn::Mul(ratio, ratio), one));
+  }
+  return w;
+}
+
 }  // namespace
 
 // The accepted terms of row y into out (out.count of them; out has room for the row and its
-// padding). The point weights (kf_icp_point_weight) are folded in afterwards, term by term.
+// padding).
 void RowTermsLanes(const IcpTermInputs& in, int y, IcpRowTerms& out) {
   const DF d;
   const DI di;
@@ -174,13 +205,24 @@ void RowTermsLanes(const IcpTermInputs& in, int y, IcpRowTerms& out) {
                      hn::Mul(hn::Set(d, m[8 + c]), n_W.v[2]));
     };
     const VF n_Cx = column(0), n_Cy = column(1), n_Cz = column(2);
-    const VF J[6] = {n_Cx,
-                     n_Cy,
-                     n_Cz,
-                     hn::Sub(hn::Mul(p_C.v[1], n_Cz), hn::Mul(p_C.v[2], n_Cy)),
-                     hn::Sub(hn::Mul(p_C.v[2], n_Cx), hn::Mul(p_C.v[0], n_Cz)),
-                     hn::Sub(hn::Mul(p_C.v[0], n_Cy), hn::Mul(p_C.v[1], n_Cx))};
-    const VF r = dot3(n_W, diff);
+    VF J[6] = {n_Cx,
+               n_Cy,
+               n_Cz,
+               hn::Sub(hn::Mul(p_C.v[1], n_Cz), hn::Mul(p_C.v[2], n_Cy)),
+               hn::Sub(hn::Mul(p_C.v[2], n_Cx), hn::Mul(p_C.v[0], n_Cz)),
+               hn::Sub(hn::Mul(p_C.v[0], n_Cy), hn::Mul(p_C.v[1], n_Cx))};
+    VF r = dot3(n_W, diff);
+    if (icp_has_point_weights(params)) {
+      // kf_icp_point_term's weight: a match of weight <= 0 is dropped (a NaN weight is kept,
+      // unscaled), one below 1 scales J and r by its square root.
+      const VF w_point = point_weight(params, r, p_C.v[2]);
+      keep = hn::AndNot(hn::Le(w_point, zero), keep);
+      const MF scaled = hn::Lt(w_point, one);
+      const VF s = hn::Sqrt(hn::IfThenElse(scaled, w_point, one));
+      for (VF& j : J) j = hn::IfThenElse(scaled, hn::Mul(j, s), j);
+      r = hn::IfThenElse(scaled, hn::Mul(r, s), r);
+      if (hn::AllFalse(d, keep)) continue;
+    }
     VF w = one;  // kf_huber_weight: a <= delta ? 1 : delta / a
     if (in.huber_delta_m > 0.0f) {
       const VF delta = hn::Set(d, in.huber_delta_m), a = hn::Abs(r);
@@ -200,8 +242,6 @@ void RowTermsLanes(const IcpTermInputs& in, int y, IcpRowTerms& out) {
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-
-#include <cmath>
 
 #include "knobfusion/backend/shared_conversions.hpp"
 #include "knobfusion/core/simd_target.hpp"
@@ -224,34 +264,6 @@ void pad(IcpRowTerms& out) {
     out.r[k] = 0.f;
     out.w[k] = 0.f;
   }
-}
-
-bool has_point_weights(const kf_icp_params& params) {
-  return params.robust_kernel != KF_ICP_ROBUST_NONE ||
-         params.depth_weight_far_m > params.depth_weight_near_m || params.noise_ref_depth_m > 0.f;
-}
-
-// The weights of kf_icp_point_weight, folded in as kf_icp_point_term does (sqrt(w) J,
-// sqrt(w) r; a match of weight 0 is dropped), term by term on the compressed terms, and the
-// Huber weight of the scaled residual, as row_terms_scalar computes it.
-void fold_point_weights(const IcpTermInputs& in, const float* d_row, IcpRowTerms& out) {
-  int kept = 0;
-  for (int k = 0; k < out.count; ++k) {
-    const float w = kf_icp_point_weight(in.params, out.r[k], d_row[out.x[k]]);
-    if (w <= 0.f) continue;
-    out.x[kept] = out.x[k];
-    if (w < 1.f) {
-      const float s = std::sqrt(w);
-      for (auto& j : out.J) j[kept] = j[k] * s;
-      out.r[kept] = out.r[k] * s;
-    } else {
-      for (auto& j : out.J) j[kept] = j[k];
-      out.r[kept] = out.r[k];
-    }
-    out.w[kept] = kf_huber_weight(out.r[kept], in.huber_delta_m);
-    ++kept;
-  }
-  out.count = kept;
 }
 
 }  // namespace
@@ -317,8 +329,6 @@ void IcpTermContext::row_terms(int y, IcpRowTerms& out) const {
   }
   out.reserve(in_.width);
   HWY_DYNAMIC_DISPATCH(RowTermsLanes)(in_, y, out);
-  if (has_point_weights(in_.params))
-    fold_point_weights(in_, in_.depth + static_cast<std::size_t>(y) * in_.width, out);
   pad(out);
 }
 
