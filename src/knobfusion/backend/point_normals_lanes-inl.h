@@ -16,7 +16,7 @@
 
 #include <hwy/highway.h>
 
-#include "knobfusion/backend/lane_ops-inl.h"
+#include "knobfusion/core/lane_ops-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace kf::HWY_NAMESPACE {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 
+#include "knobfusion/map/band_segments.hpp"
 #include "knobfusion/map/block_traversal.hpp"
 
 namespace kf {
@@ -30,6 +31,7 @@ struct ThreadScratch {
   std::vector<std::uint64_t> recent = std::vector<std::uint64_t>(kCacheSize, 0);
   std::vector<int> found_slots;
   std::vector<std::uint64_t> missing;
+  BandRow band;
 };
 
 }  // namespace
@@ -100,10 +102,15 @@ AllocationStats BlockAllocator::allocate(TsdfMap& map, const DepthImage& depth_m
   std::vector<int> previous;
   previous.swap(visible_slots_);
 
-  const float mu = map.config().mu_m;
-  const float inv_block = 1.0f / (map.config().voxel_size_m * KF_BLOCK_SIZE);
+  BandGeometry geometry;
   const Eigen::Matrix3f R_W_C = T_W_C.linear().cast<float>();
   const Eigen::Vector3f t_W_C = T_W_C.translation().cast<float>();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) geometry.R_W_C[3 * i + j] = R_W_C(i, j);
+    geometry.t_W_C[i] = t_W_C[i];
+  }
+  geometry.mu_m = map.config().mu_m;
+  geometry.inv_block_m = 1.0f / (map.config().voxel_size_m * KF_BLOCK_SIZE);
 
   // K.backproject's divisions, once per column and row: p_C = (rx d, ry d, d), the same bits.
   std::vector<float> ray_x(static_cast<std::size_t>(depth_m.width()));
@@ -111,35 +118,45 @@ AllocationStats BlockAllocator::allocate(TsdfMap& map, const DepthImage& depth_m
 
   // Pass 1 (parallel, read-only map): find the blocks each pixel's band touches.
   tbb::enumerable_thread_specific<ThreadScratch> scratch;
-  tbb::parallel_for(tbb::blocked_range<int>(0, depth_m.height(), 8),
-                    [&](const tbb::blocked_range<int>& rows) {
-                      ThreadScratch& local = scratch.local();
-                      for (int y = rows.begin(); y < rows.end(); ++y) {
-                        const float ray_y = (static_cast<float>(y) - K.cy) / K.fy;
-                        for (int x = 0; x < depth_m.width(); ++x) {
-                          const float d = depth_m.at(x, y);
-                          if (!(d > 0.f)) continue;
-                          const Eigen::Vector3f p_C(ray_x[x] * d, ray_y * d, d);
-                          const Eigen::Vector3f band = p_C.normalized() * mu;
-                          const Eigen::Vector3f a = (R_W_C * (p_C - band) + t_W_C) * inv_block;
-                          const Eigen::Vector3f b = (R_W_C * (p_C + band) + t_W_C) * inv_block;
-                          for_each_block_on_segment(a, b, [&](const Eigen::Vector3i& block) {
-                            if (!TsdfMap::block_in_range(block)) return;
-                            const std::uint64_t key = pack_block(block);
-                            std::uint64_t& cached = local.recent[kf_hash_block(
-                                block.x(), block.y(), block.z(), ThreadScratch::kCacheSize - 1)];
-                            if (cached == key) return;
-                            cached = key;
-                            const int slot = map.find_slot(block);
-                            if (slot >= 0) {
-                              if (mark_visible(slot)) local.found_slots.push_back(slot);
-                            } else {
-                              local.missing.push_back(key);
-                            }
-                          });
-                        }
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, depth_m.height(), 8), [&](const tbb::blocked_range<int>& rows) {
+        ThreadScratch& local = scratch.local();
+        const auto visit = [&](const Eigen::Vector3i& block) {
+          if (!TsdfMap::block_in_range(block)) return;
+          const std::uint64_t key = pack_block(block);
+          std::uint64_t& cached = local.recent[kf_hash_block(block.x(), block.y(), block.z(),
+                                                             ThreadScratch::kCacheSize - 1)];
+          if (cached == key) return;
+          cached = key;
+          const int slot = map.find_slot(block);
+          if (slot >= 0) {
+            if (mark_visible(slot)) local.found_slots.push_back(slot);
+          } else {
+            local.missing.push_back(key);
+          }
+        };
+        BandRow& band = local.band;
+        for (int y = rows.begin(); y < rows.end(); ++y) {
+          const float ray_y = (static_cast<float>(y) - K.cy) / K.fy;
+          band_segments_row(geometry, ray_x.data(), ray_y,
+                            depth_m.data() + static_cast<std::size_t>(y) * depth_m.width(),
+                            depth_m.width(), band);
+          // Neighbouring pixels' bands mostly lie in one and the same block: visited once.
+          Eigen::Vector3i last_single(0x7fffffff, 0x7fffffff, 0x7fffffff);
+          for (int k = 0; k < band.count; ++k) {
+            if (band.single[k] != 0) {
+              const Eigen::Vector3i cell(band.cell[0][k], band.cell[1][k], band.cell[2][k]);
+              if (cell == last_single) continue;
+              last_single = cell;
+              visit(cell);
+            } else {
+              for_each_block_on_segment(Eigen::Vector3f(band.a[0][k], band.a[1][k], band.a[2][k]),
+                                        Eigen::Vector3f(band.b[0][k], band.b[1][k], band.b[2][k]),
+                                        visit);
+            }
+          }
+        }
+      });
 
   AllocationStats stats;
   std::vector<std::uint64_t> missing;

@@ -1,14 +1,16 @@
-// BlockAllocator against its algorithm as first written (sequential, K.backproject per pixel):
-// the same blocks allocated, in the same pool order, and the same visible set, frame after
-// frame. (Compiled with the map library's floating-point contraction, see CMakeLists.txt.)
+// BlockAllocator against its algorithm as first written (sequential, K.backproject and the
+// scalar band_segment per pixel): the same blocks allocated, in the same pool order, and the
+// same visible set, frame after frame, on every SIMD target.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <set>
 
 #include "fr1_fixture.hpp"
+#include "knobfusion/map/band_segments.hpp"
 #include "knobfusion/map/block_allocator.hpp"
 #include "knobfusion/map/block_traversal.hpp"
+#include "simd_targets.hpp"
 
 namespace kf {
 namespace {
@@ -20,10 +22,15 @@ struct ReferenceAllocator {
 
   void allocate(TsdfMap& map, const DepthImage& depth, const PinholeIntrinsics& K,
                 const Pose& T_W_C) {
-    const float mu = map.config().mu_m;
-    const float inv_block = 1.0f / (map.config().voxel_size_m * KF_BLOCK_SIZE);
+    BandGeometry g;
     const Eigen::Matrix3f R_W_C = T_W_C.linear().cast<float>();
     const Eigen::Vector3f t_W_C = T_W_C.translation().cast<float>();
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) g.R_W_C[3 * i + j] = R_W_C(i, j);
+      g.t_W_C[i] = t_W_C[i];
+    }
+    g.mu_m = map.config().mu_m;
+    g.inv_block_m = 1.0f / (map.config().voxel_size_m * KF_BLOCK_SIZE);
     std::set<int> now;
     std::set<std::tuple<int, int, int>> missing;
     for (int y = 0; y < depth.height(); ++y)
@@ -31,9 +38,8 @@ struct ReferenceAllocator {
         const float d = depth.at(x, y);
         if (!(d > 0.f)) continue;
         const Eigen::Vector3f p_C = K.backproject(static_cast<float>(x), static_cast<float>(y), d);
-        const Eigen::Vector3f band = p_C.normalized() * mu;
-        const Eigen::Vector3f a = (R_W_C * (p_C - band) + t_W_C) * inv_block;
-        const Eigen::Vector3f b = (R_W_C * (p_C + band) + t_W_C) * inv_block;
+        Eigen::Vector3f a, b;
+        band_segment(g, p_C.data(), a.data(), b.data());
         for_each_block_on_segment(a, b, [&](const Eigen::Vector3i& block) {
           if (!TsdfMap::block_in_range(block)) return;
           const int slot = map.find_slot(block);
@@ -71,7 +77,12 @@ struct ReferenceAllocator {
   }
 };
 
-TEST(AllocationParity, Fr1BlocksAndVisibleSetsMatchTheFirstAllocator) {
+class AllocationParity : public ::testing::TestWithParam<SimdTarget> {
+ protected:
+  test::ScopedSimdTarget target_{GetParam()};
+};
+
+TEST_P(AllocationParity, Fr1BlocksAndVisibleSetsMatchTheFirstAllocator) {
   const test::Fr1Frames& f = test::fr1_frames();
   KF_REQUIRE_FR1(f);
   MapConfig config;
@@ -97,6 +108,10 @@ TEST(AllocationParity, Fr1BlocksAndVisibleSetsMatchTheFirstAllocator) {
         << "slot " << slot;
   }
 }
+
+// Every target, the scalar one included (the band segments are lane code too).
+INSTANTIATE_TEST_SUITE_P(Simd, AllocationParity, ::testing::ValuesIn(supported_simd_targets()),
+                         test::SimdTargetParamName);
 
 }  // namespace
 }  // namespace kf

@@ -16,7 +16,7 @@
 #include <hwy/highway.h>
 
 #include "knobfusion/backend/cpu/cpu_fusion_lanes.hpp"
-#include "knobfusion/backend/lane_ops-inl.h"
+#include "knobfusion/core/lane_ops-inl.h"
 #include "knobfusion/shared/combined.h"
 
 HWY_BEFORE_NAMESPACE();

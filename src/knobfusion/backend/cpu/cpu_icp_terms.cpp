@@ -10,7 +10,7 @@
 #include <cstring>
 
 #include "knobfusion/backend/cpu/cpu_icp_terms.hpp"
-#include "knobfusion/backend/lane_ops-inl.h"
+#include "knobfusion/core/lane_ops-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace kf::HWY_NAMESPACE {

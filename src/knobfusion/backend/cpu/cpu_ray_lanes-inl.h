@@ -20,7 +20,7 @@
 #include <cstdint>
 
 #include "knobfusion/backend/cpu/cpu_ray_march.hpp"
-#include "knobfusion/backend/lane_ops-inl.h"
+#include "knobfusion/core/lane_ops-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace kf::cpu::HWY_NAMESPACE {

@@ -1,4 +1,4 @@
-// The lane helpers every lane file of the CPU backend and tracking shares (Google Highway, one
+// The lane helpers every lane file (CPU backend, map, tracking) shares (Google Highway, one
 // copy per SIMD target): each one does the float operations of the scalar function it names, in
 // the same order and association (explicit Mul then Add, no MulAdd, exact Div and Sqrt, the
 // scalar's compares with their NaN outcomes), so that every lane holds the scalar's bits on
@@ -14,11 +14,11 @@
 
 #include "knobfusion/shared/types.h"  // include guard of its own: outside the toggle guard
 
-#if defined(KF_BACKEND_LANE_OPS_INL_H_) == defined(HWY_TARGET_TOGGLE)
-#ifdef KF_BACKEND_LANE_OPS_INL_H_
-#undef KF_BACKEND_LANE_OPS_INL_H_
+#if defined(KF_CORE_LANE_OPS_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef KF_CORE_LANE_OPS_INL_H_
+#undef KF_CORE_LANE_OPS_INL_H_
 #else
-#define KF_BACKEND_LANE_OPS_INL_H_
+#define KF_CORE_LANE_OPS_INL_H_
 #endif
 
 #include <hwy/highway.h>
@@ -250,4 +250,4 @@ HWY_INLINE VF sdf_to_float(VI word) {
 }  // namespace kf::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
-#endif  // KF_BACKEND_LANE_OPS_INL_H_
+#endif  // KF_CORE_LANE_OPS_INL_H_
