@@ -19,17 +19,19 @@ include(cmake/Module.cmake)
 set(KF_PYTHON "${PROJECT_BINARY_DIR}/venv/bin/python" CACHE FILEPATH "Python with python/requirements.txt installed")
 set(KF_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared reference data")
 
+# Every module is required: a missing one is a configure error, never a silently smaller build.
 foreach(module core io synth eval map backend tracking pipeline server)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/src/knobfusion/${module}/CMakeLists.txt)
-    add_subdirectory(src/knobfusion/${module})
-  endif()
+  add_subdirectory(src/knobfusion/${module})
 endforeach()
 add_subdirectory(apps)
 
+if(KF_BUILD_TESTS OR KF_BUILD_BENCH)
+  add_subdirectory(tests/lib)  # helpers the tests and the benchmarks share
+endif()
 if(KF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(KF_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(KF_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -6,7 +6,7 @@
 function(kf_add_benchmark)
   cmake_parse_arguments(ARG "" "NAME" "DEPS" ${ARGN})
   add_executable(${ARG_NAME} ${CMAKE_CURRENT_SOURCE_DIR}/${ARG_NAME}.cpp)
-  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} kf_test_support benchmark::benchmark)
   kf_set_compiler_options(${ARG_NAME})
   set_target_properties(${ARG_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endfunction()

@@ -1,19 +1,15 @@
 #pragma once
 // The stage benchmarks' frozen input (bench_map, bench_opencl): frames 0..kFrames-1 of TUM
-// fr1/xyz with ground truth, preprocessed at the paper's settings; a map with all of them fused
-// in order; each frame's model maps cast once; the loop that times one stage per frame; and the
-// track stage on any ICP backend.
+// fr1/xyz with ground truth, preprocessed at the paper's settings (tests/lib/fr1_frames); a map
+// with all of them fused in order; each frame's model maps cast once; the loop that times one stage
+// per frame; and the track stage on any ICP backend.
 #include <benchmark/benchmark.h>
 
-#include <cstdlib>
-#include <filesystem>
 #include <memory>
 #include <vector>
 
+#include "fr1_frames.hpp"  // tests/lib: the loader the parity tests use too
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
-#include "knobfusion/core/data_dir.hpp"
-#include "knobfusion/io/open_dataset.hpp"
-#include "knobfusion/pipeline/preprocess.hpp"
 #include "knobfusion/tracking/depth_pyramid.hpp"
 #include "knobfusion/tracking/icp_tracker.hpp"
 
@@ -21,32 +17,16 @@ namespace kf::bench {
 
 constexpr std::size_t kFrames = 60;
 
-struct Fr1Frames {
-  kf::PinholeIntrinsics K;
-  std::vector<kf::DepthImage> raw_depth, depth;  // as loaded; preprocessed (0.4-5 m)
-  std::vector<kf::Pose> T_W_C;                   // ground truth
-};
+using Fr1Frames = kf::test::Fr1Frames;
 
 // Frames 0..kFrames-1 with ground truth, loaded once per process; null when the data is missing.
 inline const Fr1Frames* fr1_frames(benchmark::State& state) {
-  static const std::unique_ptr<Fr1Frames> frames = []() -> std::unique_ptr<Fr1Frames> {
-    const std::string folder = kf::shared_data_dir() + "/tum_fr1_xyz";
-    if (!std::filesystem::exists(folder + "/depth.txt")) return nullptr;
-    const auto seq = kf::open_dataset_folder(folder);
-    auto out = std::make_unique<Fr1Frames>();
-    out->K = seq->intrinsics();
-    for (std::size_t i = 0; i < seq->size() && out->depth.size() < kFrames; ++i) {
-      const std::optional<kf::Pose> T = seq->ground_truth_pose(i);
-      if (!T) continue;
-      out->raw_depth.push_back(seq->load(i).depth_m);
-      out->depth.emplace_back();
-      kf::preprocess_depth(out->raw_depth.back(), kf::PreprocessConfig{}, out->depth.back());
-      out->T_W_C.push_back(*T);
-    }
-    return out;
-  }();
-  if (!frames) state.SkipWithError("TUM fr1/xyz not found under KF_DATA_DIR");
-  return frames.get();
+  static const Fr1Frames frames = kf::test::load_fr1_frames(kFrames, 1, false);
+  if (frames.depth.empty()) {
+    state.SkipWithError("TUM fr1/xyz not found under KF_DATA_DIR");
+    return nullptr;
+  }
+  return &frames;
 }
 
 inline kf::MapFrame map_frame(const Fr1Frames& f, std::size_t i) {

@@ -2,8 +2,7 @@
 function(kf_set_compiler_options target)
   target_compile_features(${target} PUBLIC cxx_std_20)
   target_compile_options(${target} PRIVATE
-    $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter
-    -Wno-maybe-uninitialized>  # GCC 12 false positives inside Eigen with AVX-512
+    $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter>
     $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<BOOL:${KF_WERROR}>>:-Werror>)
 endfunction()
 

@@ -7,7 +7,7 @@
 # metres per position.
 #
 #   scripts/test_aarch64.sh            # installs what is missing, builds build-aarch64/, tests
-# Environment: KF_DATA_DIR (default ../shared/data beside the checkout), KF_ARM_FRAMES (30),
+# Environment: KF_DATA_DIR (default: the build's, `knobfusion info --data-dir`), KF_ARM_FRAMES (30),
 # KF_ARM_TOL (1e-4), KF_JOBS (2). Exits non-zero on any failure; the last line is a summary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -130,14 +130,14 @@ done
 t_tests=$(elapsed)
 
 # --- 4. fr1/xyz under qemu against the native x86-64 build ---------------------------------
-data=${KF_DATA_DIR:-$root/../shared/data}
-seq=$data/tum_fr1_xyz
 native=build/knobfusion
+seq=
+[ -x "$native" ] && seq=$("$native" info --data-dir)/tum_fr1_xyz  # KF_DATA_DIR or the default
 run_args=(run "$seq" --frames "$frames" --no-mesh --previews 0 --quiet)
-if [ ! -d "$seq" ]; then
-  failed=$((failed + 1)); failures+=("no fr1/xyz at $seq (set KF_DATA_DIR)")
-elif [ ! -x "$native" ]; then
+if [ ! -x "$native" ]; then
   failed=$((failed + 1)); failures+=("no native $native: run scripts/setup.sh first")
+elif [ ! -d "$seq" ]; then
+  failed=$((failed + 1)); failures+=("no fr1/xyz at $seq (set KF_DATA_DIR)")
 else
   ref=$build/fr1_native
   rm -rf "$ref"

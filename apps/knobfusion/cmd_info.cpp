@@ -9,7 +9,15 @@ namespace kf::cli {
 
 void add_version_info_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("info", "Print the build configuration and the data folder");
+  static bool data_dir_only = false;
+  cmd->add_flag(
+      "--data-dir", data_dir_only,
+      "Print only the shared data folder (for scripts: the one place its default is set)");
   cmd->callback([] {
+    if (data_dir_only) {
+      fmt::print("{}\n", shared_data_dir());
+      return;
+    }
     fmt::print("knobfusion 0.1.0\n");
     std::string supported;
     for (SimdTarget t : supported_simd_targets())

@@ -111,6 +111,14 @@ void SettingFlags::add_to(CLI::App* app) {
   add<double>(icp, "--icp-lm-lambda", "Levenberg-Marquardt damping at the start of a level",
               d.icp.lm_initial_lambda,
               [](PipelineConfig& c, const double& v) { c.icp.lm_initial_lambda = v; });
+  add<double>(icp, "--icp-iteration-max-translation",
+              "trust region: one iteration moves the pose at most this far (m)",
+              d.icp.iteration_max_translation_m,
+              [](PipelineConfig& c, const double& v) { c.icp.iteration_max_translation_m = v; });
+  add<double>(icp, "--icp-iteration-max-rotation",
+              "trust region: one iteration turns the pose at most this far (degrees)",
+              d.icp.iteration_max_rotation_deg,
+              [](PipelineConfig& c, const double& v) { c.icp.iteration_max_rotation_deg = v; });
   add<double>(icp, "--motion-prior",
               "start ICP at the last pose moved on by this fraction of the last frame-to-frame "
               "motion (0 = last pose, 1 = constant velocity)",
@@ -129,6 +137,14 @@ void SettingFlags::add_to(CLI::App* app) {
   add<double>(icp, "--max-residual", "tracking fails above this residual rms (m)",
               d.icp.max_residual_rms_m,
               [](PipelineConfig& c, const double& v) { c.icp.max_residual_rms_m = v; });
+  add<double>(icp, "--max-frame-translation",
+              "tracking fails when the estimate moved further than this from its start (m)",
+              d.icp.frame_max_translation_m,
+              [](PipelineConfig& c, const double& v) { c.icp.frame_max_translation_m = v; });
+  add<double>(icp, "--max-frame-rotation",
+              "tracking fails when the estimate turned further than this from its start (degrees)",
+              d.icp.frame_max_rotation_deg,
+              [](PipelineConfig& c, const double& v) { c.icp.frame_max_rotation_deg = v; });
   add<double>(icp, "--min-condition",
               "tracking fails when the 6x6 system's smallest / largest eigenvalue is below this",
               d.icp.min_condition,

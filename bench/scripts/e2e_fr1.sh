@@ -2,7 +2,7 @@
 # End-to-end speed and accuracy of `knobfusion run` on TUM fr1/xyz (320x240, paper settings):
 # RUNS runs of each configuration, alternating, then the median of each figure from the run
 # reports. Usage: bench/scripts/e2e_fr1.sh [RUNS] [extra knobfusion run flags...]
-# Environment: KF_BINARY (default build/knobfusion), KF_DATA_DIR (default ../shared/data),
+# Environment: KF_BINARY (default build/knobfusion), KF_DATA_DIR (default: the build's, `knobfusion info --data-dir`),
 # KF_BENCH_CONFIGS ("cpu" and/or "opencl", space-separated; default "cpu"),
 # KF_BENCH_FRAMES (0 = all 798).
 set -euo pipefail
@@ -10,7 +10,7 @@ cd "$(dirname "$0")/../.."
 runs=${1:-5}
 shift || true
 kf=${KF_BINARY:-build/knobfusion}
-data=${KF_DATA_DIR:-../shared/data}/tum_fr1_xyz
+data=$("$kf" info --data-dir)/tum_fr1_xyz  # KF_DATA_DIR or the build's default
 frames=${KF_BENCH_FRAMES:-0}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT

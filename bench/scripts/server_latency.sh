@@ -8,7 +8,7 @@ cd "$(dirname "$0")/../.."
 frames=${1:-300}
 shift || true
 kf=${KF_BINARY:-build/knobfusion}
-data=${KF_DATA_DIR:-../shared/data}/tum_fr1_xyz
+data=$("$kf" info --data-dir)/tum_fr1_xyz  # KF_DATA_DIR or the build's default
 work=$(mktemp -d)
 server_pid=
 stop_server() {

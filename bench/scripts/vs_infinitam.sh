@@ -7,14 +7,14 @@
 #
 # Usage: bench/scripts/vs_infinitam.sh ITM_CLI [ROUNDS]
 #   ITM_CLI: InfiniTAM_cli built by ../shared/tools/peers/build-infinitam (never shipped here).
-# Environment: KF_BINARY (default build/knobfusion), KF_DATA_DIR (default ../shared/data),
+# Environment: KF_BINARY (default build/knobfusion), KF_DATA_DIR (default: the build's, `knobfusion info --data-dir`),
 #   KF_BENCH_TARGETS (default "auto avx2 baseline"), KF_BENCH_FRAMES (default 0 = all 798).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 itm=${1:?usage: vs_infinitam.sh ITM_CLI [ROUNDS]}
 rounds=${2:-3}
 kf=${KF_BINARY:-build/knobfusion}
-data=$(realpath "${KF_DATA_DIR:-../shared/data}/tum_fr1_xyz")
+data=$(realpath "$("$kf" info --data-dir)/tum_fr1_xyz")  # KF_DATA_DIR or the build's default
 peers=$(realpath ../shared/tools/peers)
 frames=${KF_BENCH_FRAMES:-0}
 targets=${KF_BENCH_TARGETS:-auto avx2 baseline}

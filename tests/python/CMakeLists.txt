@@ -8,5 +8,5 @@ foreach(test_file ${kf_python_tests})
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python.${test_name} PROPERTIES
     LABELS python
-    ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;KF_BINARY=${PROJECT_BINARY_DIR}/knobfusion;KF_DEFAULT_DATA_DIR=${KF_DEFAULT_DATA_DIR}")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;KF_BINARY=${PROJECT_BINARY_DIR}/knobfusion")
 endforeach()

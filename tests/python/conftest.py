@@ -1,26 +1,32 @@
 """Shared fixtures: where the built binary and the shared data are."""
+import functools
 import os
 import pathlib
+import subprocess
 
 import pytest
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
 
-def data_dir() -> pathlib.Path:
-    """The shared data folder: $KF_DATA_DIR, else the build's default, else ../shared/data."""
-    for var in ("KF_DATA_DIR", "KF_DEFAULT_DATA_DIR"):
-        if os.environ.get(var):
-            return pathlib.Path(os.environ[var])
-    return REPO.parent / "shared" / "data"
-
-
-@pytest.fixture
-def kf_binary() -> pathlib.Path:
+def binary_path() -> pathlib.Path:
     path = pathlib.Path(os.environ.get("KF_BINARY", REPO / "build" / "knobfusion"))
     if not path.exists():
         pytest.fail(f"knobfusion binary not found at {path}; build first (scripts/setup.sh)")
     return path
+
+
+@functools.lru_cache(maxsize=None)
+def data_dir() -> pathlib.Path:
+    """The shared data folder the binary reads: $KF_DATA_DIR, else its built-in default."""
+    out = subprocess.run([str(binary_path()), "info", "--data-dir"], capture_output=True,
+                         text=True, timeout=60, check=True).stdout
+    return pathlib.Path(out.strip())
+
+
+@pytest.fixture
+def kf_binary() -> pathlib.Path:
+    return binary_path()
 
 
 @pytest.fixture

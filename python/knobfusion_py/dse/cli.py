@@ -33,6 +33,16 @@ def default_binary() -> str:
     return os.environ.get("KF_BINARY", str(REPO / "build" / "knobfusion"))
 
 
+def shared_data_dir(binary: str) -> Path:
+    """The shared data folder the binary reads (KF_DATA_DIR or its built-in default)."""
+    try:
+        out = subprocess.run([binary, "info", "--data-dir"], capture_output=True, text=True,
+                             timeout=60, check=True).stdout
+    except (OSError, subprocess.SubprocessError) as e:
+        raise ValueError(f"cannot ask {binary} for its data folder: {e}") from None
+    return Path(out.strip())
+
+
 def device_label(binary: str, device: str | None) -> str:
     """'PoCL / pthread-skylake-avx512-...' from `knobfusion devices` (the --device one)."""
     try:
@@ -65,8 +75,9 @@ def _add_run(sub):
                         "(kernel:knob=value,...)")
     p.add_argument("--worker", default=None, help="this worker's name (default host:device)")
     p.add_argument("--binary", default=default_binary())
-    p.add_argument("--input", default=str(REPO.parent / "shared" / "data" / "tum_fr1_xyz"),
-                   help="benchmark input (default ../shared/data/tum_fr1_xyz)")
+    p.add_argument("--input", default=None,
+                   help="benchmark input (default tum_fr1_xyz in the binary's shared data "
+                        "folder: `knobfusion info --data-dir`)")
     p.add_argument("--frames", type=int, default=100)
     p.add_argument("--benchmark-name", default="", help="benchmark column (default <input>_N)")
     p.add_argument("--device", default=None, help="OpenCL device of `knobfusion run --device`")
@@ -97,12 +108,15 @@ def _run(args) -> int:
     if args.fake is not None:
         from .fake import FakeEvaluator
 
+        args.input = args.input or "tum_fr1_xyz"  # a fake run reads nothing
         sleep, _, every = args.fake.partition(":")
         evaluator = FakeEvaluator(float(sleep or 0), int(every or 0))
         label = args.device_label or "fake"
     else:
         if not Path(args.binary).exists():
             raise ValueError(f"knobfusion binary not found at {args.binary} (--binary)")
+        if args.input is None:  # fr1/xyz in the binary's shared data folder
+            args.input = str(shared_data_dir(args.binary) / "tum_fr1_xyz")
         bench = Benchmark(args.input, args.frames, args.benchmark_name)
         evaluator = BinaryEvaluator(args.binary, bench, args.device, args.timeout,
                                     args.warm_cache)

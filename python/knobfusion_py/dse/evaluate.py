@@ -112,7 +112,7 @@ def row_from_report(kernel: str, report: dict) -> dict:
 
 @dataclass
 class Benchmark:
-    input: str = "../shared/data/tum_fr1_xyz"
+    input: str  # a dataset folder or synthetic spec, as `knobfusion run` takes it
     frames: int = 100
     name: str = ""  # results' benchmark column (default: "<input folder>_<frames>")
     extra_args: list[str] = field(default_factory=list)  # more `knobfusion run` flags

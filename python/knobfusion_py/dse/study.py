@@ -14,6 +14,7 @@ measured unless the claim table says it is someone's already.
 """
 from __future__ import annotations
 
+import datetime
 import math
 import warnings
 
@@ -113,11 +114,22 @@ def told_hashes(study) -> set[str]:
     return {t.user_attrs.get("design_hash") for t in study.get_trials(deepcopy=False)}
 
 
-def fail_running_trials(study, worker: str) -> int:
-    """Trials this worker left RUNNING when it was killed: failed, their designs re-run."""
+# A trial gets its worker's name just after `ask`; one still without it after this long was
+# left by a worker killed in between (a live worker names its trial within milliseconds).
+ORPHAN_AFTER_S = 60.0
+
+
+def fail_running_trials(study, worker: str, single_process: bool) -> int:
+    """Trials this worker left RUNNING when it was killed: failed, their designs re-run. So are
+    RUNNING trials that no worker named (killed between `ask` and naming it): at once when one
+    worker process uses the study (SQLite), else after ORPHAN_AFTER_S."""
+    now = datetime.datetime.now()
     n = 0
     for t in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.RUNNING,)):
-        if t.user_attrs.get("worker") == worker:
+        owner = t.user_attrs.get("worker")
+        orphan = owner is None and (single_process or t.datetime_start is None or
+                                    (now - t.datetime_start).total_seconds() > ORPHAN_AFTER_S)
+        if owner == worker or orphan:
             study.tell(t.number, state=optuna.trial.TrialState.FAIL)
             n += 1
     return n

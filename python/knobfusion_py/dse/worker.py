@@ -27,6 +27,7 @@ from .. import results_schema as rs
 from . import sampling, study as optuna_study
 from .export import export_csv
 from .space import DesignSpace, design_hash
+from .store import is_postgres
 
 PLANNED = sampling.METHODS + ("list",)  # list: exactly the designs given (--designs)
 
@@ -105,7 +106,8 @@ class Worker:
 
     # -- the loop ------------------------------------------------------------------------
     def recover(self) -> None:
-        optuna_study.fail_running_trials(self.study, self.c.worker)
+        optuna_study.fail_running_trials(self.study, self.c.worker,
+                                         single_process=not is_postgres(self.c.store_url))
         told = None
         for h in self.store.untold(self.c.study, self.c.worker):
             told = optuna_study.told_hashes(self.study) if told is None else told

@@ -3,7 +3,7 @@
 #include <cstdlib>
 
 #ifndef KF_DEFAULT_DATA_DIR
-#define KF_DEFAULT_DATA_DIR "../shared/data"
+#error "KF_DEFAULT_DATA_DIR is set by CMake (the CMake cache variable of that name)"
 #endif
 
 namespace kf {

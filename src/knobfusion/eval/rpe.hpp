@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "knobfusion/core/pose.hpp"
-#include "knobfusion/eval/association.hpp"
 #include "knobfusion/eval/error_stats.hpp"
+#include "knobfusion/io/timestamp_association.hpp"
 
 namespace kf {
 

@@ -38,8 +38,9 @@ std::vector<FrameFiles> frames_from_lists(const std::string& folder, const std::
   std::vector<double> td, tc;
   for (const auto& d : depth) td.push_back(d.timestamp_s);
   for (const auto& c : rgb) tc.push_back(c.timestamp_s);
-  for (const IndexPair& m : associate_timestamps(td, tc, options.max_time_diff_s))
-    frames.push_back({depth[m.first].timestamp_s, depth[m.first].path, rgb[m.second].path});
+  for (const TimestampMatch& m : associate_timestamps(td, tc, options.max_time_diff_s))
+    frames.push_back(
+        {depth[m.first_index].timestamp_s, depth[m.first_index].path, rgb[m.second_index].path});
   if (frames.empty())
     throw InputError(rgb_list, fmt::format("no colour frame within {} s of any depth frame in {}",
                                            options.max_time_diff_s, depth_list));

@@ -37,6 +37,9 @@ void write_png_gray16(const std::string& path, const Depth16Image& image);
 void write_png_gray8(const std::string& path, const GrayImage& image);
 void write_png_rgb8(const std::string& path, const ColorImage& image);
 void write_png_rgba8(const std::string& path, const RgbaImage& image);
+// The bytes of an RGBA8 PNG file; compression_level is zlib's (1 fastest, 9 smallest, -1 its
+// default). Throws kf::Error for an empty image.
+std::string encode_png_rgba8(const RgbaImage& image, int compression_level = -1);
 // Baseline JPEG, quality 1..100 (fixtures and synthetic colour; lossy).
 void write_jpeg_rgb8(const std::string& path, const ColorImage& image, int quality = 90);
 

@@ -1,45 +1,90 @@
 #include "knobfusion/io/timestamp_association.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <tuple>
 
+#include "knobfusion/core/error.hpp"
+
 namespace kf {
 
-std::vector<IndexPair> associate_timestamps(const std::vector<double>& first_s,
-                                            const std::vector<double>& second_s,
-                                            double max_difference_s) {
-  struct Candidate {
-    double difference_s;
-    std::size_t first, second;
-  };
+namespace {
+
+void require_strictly_increasing(const std::vector<double>& stamps_s, const char* which) {
+  for (std::size_t i = 0; i < stamps_s.size(); ++i) {
+    if (!std::isfinite(stamps_s[i]))
+      throw Error(fmt::format("association: {} timestamp {} is not finite", which, i));
+    if (i > 0 && stamps_s[i] <= stamps_s[i - 1])
+      throw Error(
+          fmt::format("association: {} timestamps not strictly increasing at index {}", which, i));
+  }
+}
+
+struct Candidate {
+  double difference_s;
+  std::size_t first;
+  std::size_t second;
+  // associate.py sorts (diff, a, b) tuples; with sorted lists index order is stamp order.
+  bool operator<(const Candidate& o) const {
+    return std::tie(difference_s, first, second) < std::tie(o.difference_s, o.first, o.second);
+  }
+};
+
+}  // namespace
+
+std::vector<TimestampMatch> associate_timestamps(const std::vector<double>& first_s,
+                                                 const std::vector<double>& second_s,
+                                                 double max_difference_s, double offset_s) {
+  if (!std::isfinite(max_difference_s) || max_difference_s < 0)
+    throw Error(
+        fmt::format("association: max difference {} s must be finite and >= 0", max_difference_s));
+  if (!std::isfinite(offset_s)) throw Error("association: time offset is not finite");
+  require_strictly_increasing(first_s, "first");
+  require_strictly_increasing(second_s, "second");
+
+  // Candidates of stamp a lie near b = a - offset. The search window is twice as wide as
+  // needed so that rounding cannot lose a pair; the exact test below is associate.py's.
   std::vector<Candidate> candidates;
-  // Both lists are sorted, so each first timestamp's partners lie in a window of second_s.
-  std::size_t window_begin = 0;
+  const double window_s = 2 * max_difference_s;
   for (std::size_t i = 0; i < first_s.size(); ++i) {
-    while (window_begin < second_s.size() &&
-           second_s[window_begin] <= first_s[i] - max_difference_s)
-      ++window_begin;
-    for (std::size_t j = window_begin; j < second_s.size(); ++j) {
-      const double difference_s = std::abs(first_s[i] - second_s[j]);
-      if (second_s[j] - first_s[i] >= max_difference_s) break;
-      if (difference_s < max_difference_s) candidates.push_back({difference_s, i, j});
+    const double centre_s = first_s[i] - offset_s;
+    auto it = std::lower_bound(second_s.begin(), second_s.end(), centre_s - window_s);
+    for (; it != second_s.end() && *it <= centre_s + window_s; ++it) {
+      const double difference_s = std::abs(first_s[i] - (*it + offset_s));
+      if (difference_s < max_difference_s)
+        candidates.push_back({difference_s, i, static_cast<std::size_t>(it - second_s.begin())});
     }
   }
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-    return std::tie(a.difference_s, a.first, a.second) <
-           std::tie(b.difference_s, b.first, b.second);
-  });
+  std::sort(candidates.begin(), candidates.end());
+
   std::vector<bool> first_used(first_s.size(), false), second_used(second_s.size(), false);
-  std::vector<IndexPair> matches;
+  std::vector<TimestampMatch> matches;
   for (const Candidate& c : candidates) {
     if (first_used[c.first] || second_used[c.second]) continue;
     first_used[c.first] = second_used[c.second] = true;
     matches.push_back({c.first, c.second});
   }
-  std::sort(matches.begin(), matches.end(),
-            [](const IndexPair& a, const IndexPair& b) { return a.first < b.first; });
+  // Each first stamp occurs at most once, so sorting by it alone equals sorting the pairs.
+  std::sort(matches.begin(), matches.end(), [](const TimestampMatch& a, const TimestampMatch& b) {
+    return a.first_index < b.first_index;
+  });
   return matches;
+}
+
+std::vector<double> timestamps_of(const Trajectory& trajectory) {
+  std::vector<double> out;
+  out.reserve(trajectory.size());
+  for (const StampedPose& p : trajectory) out.push_back(p.timestamp_s);
+  return out;
+}
+
+std::vector<TimestampMatch> associate_trajectories(const Trajectory& first,
+                                                   const Trajectory& second,
+                                                   double max_difference_s, double offset_s) {
+  return associate_timestamps(timestamps_of(first), timestamps_of(second), max_difference_s,
+                              offset_s);
 }
 
 }  // namespace kf

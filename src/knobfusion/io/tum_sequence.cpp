@@ -25,15 +25,16 @@ std::vector<FrameFiles> depth_with_color(const std::string& folder,
                                          const std::string& depth_list, double max_time_diff_s) {
   const std::string rgb_list = require_file(folder, "rgb.txt", "needed to load colour");
   const std::vector<TimestampedFile> rgb = read_timestamped_list(rgb_list, folder);
-  const std::vector<IndexPair> matches =
+  const std::vector<TimestampMatch> matches =
       associate_timestamps(timestamps_of(depth), timestamps_of(rgb), max_time_diff_s);
   if (matches.empty())
     throw InputError(rgb_list, fmt::format("no colour frame within {} s of any depth frame in {}",
                                            max_time_diff_s, depth_list));
   std::vector<FrameFiles> frames;
   frames.reserve(matches.size());
-  for (const IndexPair& m : matches)
-    frames.push_back({depth[m.first].timestamp_s, depth[m.first].path, rgb[m.second].path});
+  for (const TimestampMatch& m : matches)
+    frames.push_back(
+        {depth[m.first_index].timestamp_s, depth[m.first_index].path, rgb[m.second_index].path});
   return frames;
 }
 

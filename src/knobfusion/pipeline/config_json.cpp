@@ -13,16 +13,20 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(MapConfig, voxel_size_m, mu_m, m
                                                 combined_splat_radius_px)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PreprocessConfig, min_depth_m, max_depth_m,
                                                 bilateral, bilateral_sigma_px, bilateral_sigma_m)
-NLOHMANN_JSON_SERIALIZE_ENUM(RobustKernel, {{RobustKernel::kNone, "none"},
-                                            {RobustKernel::kHuber, "huber"},
-                                            {RobustKernel::kTukey, "tukey"}})
+// The kernel's names are robust_kernel_name's.
+void to_json(nlohmann::json& j, const RobustKernel& k) {
+  j = robust_kernel_name(k);
+}
+void from_json(const nlohmann::json& j, RobustKernel& k) {
+  k = parse_robust_kernel(j.get<std::string>());
+}
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(
     IcpTrackerConfig, num_levels, rotation_only_levels, iterations, dist_sq_coarse_m2,
     dist_sq_fine_m2, max_normal_angle_deg, interpolate_points, interpolate_normals, robust_kernel,
     robust_coarse_m, robust_fine_m, depth_weight_near_m, depth_weight_far_m, noise_ref_depth_m,
-    termination, lm_initial_lambda, max_step_translation_m, max_step_rotation_rad,
-    quality_dist_sq_m2, min_inlier_ratio, max_residual_rms_m, min_condition, max_translation_step_m,
-    max_rotation_step_deg)
+    termination, lm_initial_lambda, iteration_max_translation_m, iteration_max_rotation_deg,
+    quality_dist_sq_m2, min_inlier_ratio, max_residual_rms_m, min_condition,
+    frame_max_translation_m, frame_max_rotation_deg)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(RaycastSettings, interpolate, refine, minmax,
                                                 max_depth_m)
 NLOHMANN_JSON_SERIALIZE_ENUM(PoseSource, {{PoseSource::kTracking, "tracking"},
@@ -61,8 +65,15 @@ void apply_json(PipelineConfig& config, const nlohmann::json& j, const std::stri
     config = merged.get<PipelineConfig>();
   } catch (const nlohmann::json::exception& e) {
     throw Error(fmt::format("{}: {}", source, e.what()));
+  } catch (const Error& e) {  // a value our own parsers refuse (e.g. a robust kernel's name)
+    throw Error(fmt::format("{}: {}", source, e.what()));
   }
   config.map.validate();
+  try {
+    validate(config.icp);
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: {}", source, e.what()));
+  }
 }
 
 void apply_json_file(PipelineConfig& config, const std::string& path) {

@@ -9,6 +9,6 @@ endif()
 
 file(GLOB kf_web_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/*)
 
-kf_add_module(NAME kf_server DEPS kf_pipeline kf_io kf_core ZLIB::ZLIB PNG::PNG PkgConfig::HTTPLIB
+kf_add_module(NAME kf_server DEPS kf_pipeline kf_io kf_core ZLIB::ZLIB PkgConfig::HTTPLIB
               fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
 kf_embed_files(kf_server FUNCTION embedded_web_files ROOT ${CMAKE_CURRENT_SOURCE_DIR} FILES ${kf_web_files})

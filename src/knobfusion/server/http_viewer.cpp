@@ -7,8 +7,8 @@
 #include <map>
 
 #include "knobfusion/core/error.hpp"
+#include "knobfusion/server/base64.hpp"
 #include "knobfusion/server/log.hpp"
-#include "knobfusion/server/png_encode.hpp"
 
 namespace kf {
 const std::map<std::string, std::string>&

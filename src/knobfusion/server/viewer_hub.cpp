@@ -1,12 +1,13 @@
 #include "knobfusion/server/viewer_hub.hpp"
 
-#include "knobfusion/server/png_encode.hpp"
+#include "knobfusion/io/image_io.hpp"
 
 namespace kf::server {
 
 const std::string& ViewerFrame::png() const {
   std::call_once(png_once_, [&] {
-    if (image_) png_ = encode_png_rgba8(*image_);
+    // Fastest deflate level: the viewer wants low latency, not small files.
+    if (image_ && !image_->empty()) png_ = encode_png_rgba8(*image_, 1);
   });
   return png_;
 }

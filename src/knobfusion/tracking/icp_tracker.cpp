@@ -12,8 +12,37 @@
 
 namespace kf {
 
+namespace {
+
+// A setting that must be a finite number > 0 (or >= 0 with allow_zero).
+void require_positive(double value, const char* name, bool allow_zero = false) {
+  if (!std::isfinite(value) || value < 0 || (!allow_zero && value == 0))
+    throw Error(fmt::format("ICP setting {} = {} must be finite and {} 0", name, value,
+                            allow_zero ? ">=" : ">"));
+}
+
+}  // namespace
+
+void validate(const IcpTrackerConfig& c) {
+  if (c.num_levels < 1) throw Error(fmt::format("ICP setting num_levels = {} < 1", c.num_levels));
+  if (c.rotation_only_levels < 0)
+    throw Error(fmt::format("ICP setting rotation_only_levels = {} < 0", c.rotation_only_levels));
+  for (int n : c.iterations)
+    if (n < 0) throw Error(fmt::format("ICP setting iterations holds {} (< 0)", n));
+  require_positive(c.dist_sq_coarse_m2, "dist_sq_coarse_m2");
+  require_positive(c.dist_sq_fine_m2, "dist_sq_fine_m2");
+  require_positive(c.termination, "termination", true);
+  require_positive(c.lm_initial_lambda, "lm_initial_lambda", true);
+  require_positive(c.iteration_max_translation_m, "iteration_max_translation_m");
+  require_positive(c.iteration_max_rotation_deg, "iteration_max_rotation_deg");
+  require_positive(c.quality_dist_sq_m2, "quality_dist_sq_m2");
+  require_positive(c.frame_max_translation_m, "frame_max_translation_m");
+  require_positive(c.frame_max_rotation_deg, "frame_max_rotation_deg");
+}
+
 IcpTracker::IcpTracker(IcpTrackerConfig config, IcpBackend& backend)
     : config_(std::move(config)), backend_(backend) {
+  validate(config_);
   if (config_.iterations.empty()) config_.iterations = {1};
 }
 
@@ -84,9 +113,7 @@ IcpPassSettings IcpTracker::pass_settings(int level, int levels) const {
           : std::cos(config_.max_normal_angle_deg * static_cast<float>(M_PI) / 180.f);
   pass.params.interpolate_points = config_.interpolate_points ? 1 : 0;
   pass.params.interpolate_normals = config_.interpolate_normals ? 1 : 0;
-  pass.params.robust_kernel = config_.robust_kernel == RobustKernel::kHuber   ? KF_ICP_ROBUST_HUBER
-                              : config_.robust_kernel == RobustKernel::kTukey ? KF_ICP_ROBUST_TUKEY
-                                                                              : KF_ICP_ROBUST_NONE;
+  pass.params.robust_kernel = static_cast<int>(config_.robust_kernel);
   pass.params.robust_scale_m = lerp(config_.robust_fine_m, config_.robust_coarse_m);
   pass.params.depth_weight_near_m = config_.depth_weight_near_m;
   pass.params.depth_weight_far_m = config_.depth_weight_far_m;
@@ -150,7 +177,8 @@ long IcpTracker::solve_level(const IcpLevelData& data, const IcpPassSettings& pa
     }
     Vector6d xi;
     if (!solve_damped(eq_good, lambda, pass.rotation_only, xi)) break;
-    limit_step(xi, config_.max_step_translation_m, config_.max_step_rotation_rad);
+    limit_step(xi, config_.iteration_max_translation_m,
+               config_.iteration_max_rotation_deg * M_PI / 180.0);
     T = orthonormalized(T_good * se3_exp(xi));  // camera-frame update (shared/icp.h)
     if (xi.norm() < config_.termination) break;
   }
@@ -212,9 +240,9 @@ void IcpTracker::check_quality(const NormalEquations& eq, long valid_pixels, con
   } else if (!(result.condition >= config_.min_condition)) {
     result.failure =
         fmt::format("ill-conditioned system (eigenvalue ratio {:.2e})", result.condition);
-  } else if (step.translation().norm() > config_.max_translation_step_m) {
+  } else if (step.translation().norm() > config_.frame_max_translation_m) {
     result.failure = fmt::format("translation jump {:.3f} m", step.translation().norm());
-  } else if (step_deg > config_.max_rotation_step_deg) {
+  } else if (step_deg > config_.frame_max_rotation_deg) {
     result.failure = fmt::format("rotation jump {:.1f} deg", step_deg);
   } else {
     result.ok = true;

@@ -8,11 +8,17 @@
 #include "knobfusion/backend/icp_backend.hpp"
 #include "knobfusion/backend/raycast_types.hpp"
 #include "knobfusion/core/pose.hpp"
+#include "knobfusion/shared/icp.h"
 #include "knobfusion/tracking/depth_pyramid.hpp"
 
 namespace kf {
 
-enum class RobustKernel { kNone, kHuber, kTukey };
+// shared/icp.h's KF_ICP_ROBUST_* as a type (the values are those constants).
+enum class RobustKernel : int {
+  kNone = KF_ICP_ROBUST_NONE,
+  kHuber = KF_ICP_ROBUST_HUBER,
+  kTukey = KF_ICP_ROBUST_TUKEY
+};
 
 struct IcpTrackerConfig {
   int num_levels = 5;
@@ -44,9 +50,10 @@ struct IcpTrackerConfig {
   // step and multiplied by 10 after a rejected one (InfiniTAM: 1); 0 starts as Gauss-Newton.
   double lm_initial_lambda = 1.0;
   // Trust region: one iteration moves at most this far (frame-to-frame motion of a hand-held
-  // camera is a few cm and degrees; a longer step is a badly constrained direction).
-  double max_step_translation_m = 0.05;
-  double max_step_rotation_rad = 0.05;
+  // camera is a few cm and degrees; a longer step is a badly constrained direction). The
+  // rotation's default is 0.05 rad.
+  double iteration_max_translation_m = 0.05;
+  double iteration_max_rotation_deg = 2.864788975654116;
   // Quality gates: a frame that fails one is reported and not fused. They are evaluated at
   // the final estimate with unweighted terms, no normal gate and this distance gate (the
   // paper's finest one, looser than the solve's: Kinect noise at 3-4 m exceeds 1 cm, and
@@ -55,8 +62,9 @@ struct IcpTrackerConfig {
   double min_inlier_ratio = 0.15;
   double max_residual_rms_m = 0.03;
   double min_condition = 1e-7;  // smallest / largest eigenvalue of the 6x6 system
-  double max_translation_step_m = 0.3;
-  double max_rotation_step_deg = 30.0;
+  // A frame whose estimate moved further than this from its initial pose fails.
+  double frame_max_translation_m = 0.3;
+  double frame_max_rotation_deg = 30.0;
 };
 
 struct TrackingResult {
@@ -98,6 +106,9 @@ class IcpTracker {
 };
 
 // "none", "huber", "tukey" (the CLI's and the JSON's names); parse throws kf::Error otherwise.
+// Throws kf::Error naming the first setting out of its range.
+void validate(const IcpTrackerConfig& config);
+
 std::string robust_kernel_name(RobustKernel kernel);
 RobustKernel parse_robust_kernel(const std::string& name);
 

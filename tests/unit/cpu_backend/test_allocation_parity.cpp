@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <set>
 
-#include "fr1_fixture.hpp"
+#include "fr1_frames.hpp"
 #include "knobfusion/map/band_segments.hpp"
 #include "knobfusion/map/block_allocator.hpp"
 #include "knobfusion/map/block_traversal.hpp"

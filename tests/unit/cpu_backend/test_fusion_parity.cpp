@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "analytic_depth.hpp"
-#include "fr1_fixture.hpp"
+#include "fr1_frames.hpp"
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
 #include "knobfusion/shared/combined.h"
 #include "reference_loops.hpp"

@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <cstring>
 
-#include "fr1_fixture.hpp"
+#include "fr1_frames.hpp"
 #include "knobfusion/backend/cpu/cpu_icp_backend.hpp"
 #include "knobfusion/backend/cpu/cpu_icp_sums.hpp"
 #include "knobfusion/backend/cpu/cpu_icp_terms.hpp"

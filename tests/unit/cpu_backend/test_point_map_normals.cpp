@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "fr1_fixture.hpp"
+#include "fr1_frames.hpp"
 #include "knobfusion/backend/point_map_normals.hpp"
 #include "reference_loops.hpp"
 #include "simd_targets.hpp"

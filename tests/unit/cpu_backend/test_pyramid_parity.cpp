@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "fr1_fixture.hpp"
+#include "fr1_frames.hpp"
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
 #include "knobfusion/tracking/depth_pyramid.hpp"
 #include "reference_pyramid.hpp"

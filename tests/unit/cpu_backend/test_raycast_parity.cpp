@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "analytic_depth.hpp"
-#include "fr1_fixture.hpp"
+#include "fr1_frames.hpp"
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
 #include "knobfusion/backend/cpu/cpu_ray_batch.hpp"
 #include "knobfusion/backend/shared_conversions.hpp"

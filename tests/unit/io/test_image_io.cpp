@@ -2,8 +2,10 @@
 #include <png.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "io_test_fixtures.hpp"
+#include "knobfusion/core/error.hpp"
 #include "knobfusion/io/image_io.hpp"
 
 namespace kf {
@@ -92,6 +94,25 @@ TEST(ImageIo, Gray8AndRgbaWritersDecodeIndependently) {
   // Neither is what the strict readers accept.
   expect_input_error([&] { read_png_gray16(dir.file("g.png")); }, {"g.png", "8-bit grey"});
   expect_input_error([&] { read_png_rgb8(dir.file("a.png")); }, {"a.png", "RGBA"});
+}
+
+TEST(ImageIo, InMemoryRgbaPngDecodesToTheImageAtEveryLevel) {
+  TempDir dir;
+  RgbaImage image(5, 3, Rgba8{10, 20, 30, 255});
+  image[7] = {200, 100, 50, 7};
+  for (int level : {-1, 1, 9}) {
+    const std::string png = encode_png_rgba8(image, level);
+    ASSERT_GT(png.size(), 33u);
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+    { std::ofstream(dir.file("m.png"), std::ios::binary) << png; }
+    const RgbaImage decoded = decode_as_rgba(dir.file("m.png"));
+    ASSERT_EQ(decoded.size(), image.size());
+    for (std::size_t i = 0; i < image.size(); ++i) {
+      EXPECT_EQ(decoded[i].r, image[i].r) << "level " << level << " pixel " << i;
+      EXPECT_EQ(decoded[i].a, image[i].a) << "level " << level << " pixel " << i;
+    }
+  }
+  EXPECT_THROW(encode_png_rgba8(RgbaImage()), Error);
 }
 
 TEST(ImageIo, MissingFileAndFolder) {

@@ -1,9 +1,9 @@
-// Small parts of the server: the drop-oldest queue, endpoints, base64 and the PNG encoder.
+// Small parts of the server: the drop-oldest queue, endpoints, base64, the embedded viewer.
 #include <gtest/gtest.h>
 
+#include "knobfusion/server/base64.hpp"
 #include "knobfusion/server/bounded_queue.hpp"
 #include "knobfusion/server/http_viewer.hpp"
-#include "knobfusion/server/png_encode.hpp"
 #include "knobfusion/server/socket.hpp"
 
 namespace kf::server {
@@ -45,18 +45,6 @@ TEST(Base64, MatchesRfc4648Vectors) {
   EXPECT_EQ(base64_encode("fo"), "Zm8=");
   EXPECT_EQ(base64_encode("foo"), "Zm9v");
   EXPECT_EQ(base64_encode("foobar"), "Zm9vYmFy");
-}
-
-TEST(PngEncode, WritesAnRgbaPngOfTheImageSize) {
-  RgbaImage image(5, 3, Rgba8{10, 20, 30, 255});
-  const std::string png = encode_png_rgba8(image);
-  ASSERT_GT(png.size(), 33u);
-  EXPECT_EQ(png.substr(1, 3), "PNG");
-  // IHDR: width and height big-endian at bytes 16..23, colour type 6 (RGBA) at 25.
-  EXPECT_EQ(static_cast<unsigned char>(png[19]), 5);
-  EXPECT_EQ(static_cast<unsigned char>(png[23]), 3);
-  EXPECT_EQ(png[25], 6);
-  EXPECT_TRUE(encode_png_rgba8(RgbaImage()).empty());
 }
 
 TEST(WebFiles, TheViewerIsEmbedded) {

@@ -26,13 +26,14 @@ Eigen::Vector3f pixel_ray(int u, int v) {
 RenderedFrame constant_depth(float z_m, double incidence_deg) {
   RenderedFrame frame;
   frame.depth_m = DepthImage(kK.width, kK.height, z_m);
-  frame.normals_C = NormalImage(kK.width, kK.height);
+  frame.normals_C = NormalImage(kK.width, kK.height, Eigen::Vector3f::Zero());
   for (int v = 0; v < kK.height; ++v) {
     for (int u = 0; u < kK.width; ++u) {
       const Eigen::Vector3f ray = pixel_ray(u, v);
       const Eigen::Vector3f axis = ray.cross(Eigen::Vector3f::UnitX()).normalized();
+      const Eigen::Vector3f to_camera = -ray;
       frame.normals_C->at(u, v) =
-          Eigen::AngleAxisf(static_cast<float>(incidence_deg * kDeg), axis) * -ray;
+          Eigen::AngleAxisf(static_cast<float>(incidence_deg * kDeg), axis) * to_camera;
     }
   }
   return frame;

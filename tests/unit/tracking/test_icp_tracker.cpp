@@ -171,6 +171,27 @@ TEST(IcpTracker, RobustKernelNamesRoundTrip) {
   EXPECT_THROW(parse_robust_kernel("cauchy"), Error);
 }
 
+TEST(IcpTracker, SettingsOutOfRangeAreRefusedByName) {
+  EXPECT_NO_THROW(validate(IcpTrackerConfig{}));
+  const auto refused = [](auto change, const std::string& name) {
+    IcpTrackerConfig config;
+    change(config);
+    try {
+      validate(config);
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+      return;
+    }
+    ADD_FAILURE() << name << " was accepted";
+  };
+  refused([](IcpTrackerConfig& c) { c.num_levels = 0; }, "num_levels");
+  refused([](IcpTrackerConfig& c) { c.iterations = {4, -1}; }, "iterations");
+  refused([](IcpTrackerConfig& c) { c.iteration_max_translation_m = 0; },
+          "iteration_max_translation_m");
+  refused([](IcpTrackerConfig& c) { c.frame_max_rotation_deg = NAN; }, "frame_max_rotation_deg");
+  refused([](IcpTrackerConfig& c) { c.termination = -1e-3; }, "termination");
+}
+
 TEST(IcpTracker, FrameOfAnotherSceneFailsTheQualityCheck) {
   const test::SphereAndWall scene = two_spheres();
   const PinholeIntrinsics K = intrinsics();

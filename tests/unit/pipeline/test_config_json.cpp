@@ -1,0 +1,51 @@
+// The --config JSON: every setting by its report name, unknown keys and bad values refused with
+// the file and the setting named.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "knobfusion/core/error.hpp"
+#include "knobfusion/pipeline/config_json.hpp"
+
+namespace kf {
+namespace {
+
+std::string error_of(const nlohmann::json& j) {
+  PipelineConfig config;
+  try {
+    apply_json(config, j, "my.json");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ConfigJson, RoundTripsEverySetting) {
+  PipelineConfig config;
+  config.icp.robust_kernel = RobustKernel::kTukey;
+  config.icp.iteration_max_rotation_deg = 4.5;
+  config.icp.frame_max_translation_m = 0.2;
+  const nlohmann::json j = to_json_value(config);
+  EXPECT_EQ(j["icp"]["robust_kernel"], "tukey");
+  PipelineConfig back;
+  apply_json(back, j, "round trip");
+  EXPECT_EQ(to_json_value(back), j);
+  EXPECT_EQ(back.icp.robust_kernel, RobustKernel::kTukey);
+  EXPECT_EQ(back.icp.iteration_max_rotation_deg, 4.5);
+}
+
+TEST(ConfigJson, RefusesUnknownKeysAndBadValuesNamingThem) {
+  const std::string unknown = error_of({{"icp", {{"max_step_rotation_rad", 0.1}}}});
+  EXPECT_NE(unknown.find("my.json"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("icp.max_step_rotation_rad"), std::string::npos) << unknown;
+  const std::string kernel = error_of({{"icp", {{"robust_kernel", "cauchy"}}}});
+  EXPECT_NE(kernel.find("my.json"), std::string::npos) << kernel;
+  EXPECT_NE(kernel.find("cauchy"), std::string::npos) << kernel;
+  const std::string range = error_of({{"icp", {{"iteration_max_rotation_deg", -1.0}}}});
+  EXPECT_NE(range.find("my.json"), std::string::npos) << range;
+  EXPECT_NE(range.find("iteration_max_rotation_deg"), std::string::npos) << range;
+  EXPECT_EQ(error_of({{"icp", {{"termination", 0.0}}}}), "");
+}
+
+}  // namespace
+}  // namespace kf
