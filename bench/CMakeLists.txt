@@ -12,7 +12,7 @@ function(kf_add_benchmark)
 endfunction()
 
 kf_add_benchmark(NAME bench_io DEPS kf_io)
-kf_add_benchmark(NAME bench_map DEPS kf_io kf_backend kf_tracking kf_pipeline)
+kf_add_benchmark(NAME bench_map DEPS kf_io kf_backend_cpu kf_tracking kf_pipeline)
 kf_add_benchmark(NAME bench_pipeline DEPS kf_io kf_pipeline)
 if(TARGET kf_backend_opencl)
   kf_add_benchmark(NAME bench_opencl DEPS kf_io kf_backend kf_backend_opencl kf_tracking kf_pipeline)
