@@ -40,6 +40,29 @@ BACKEND_ARGS = {
     "icp": lambda k: ["--map-backend", "cpu", "--icp-backend", "opencl", "--knobs-icp", k],
     "baseline": lambda k: ["--map-backend", "cpu", "--icp-backend", "cpu"],
 }
+# `knobfusion run` flags for the knobs that choose the algorithm, not only how it runs: the
+# binary takes those from its settings and refuses a knob set that contradicts them.
+_ALGORITHM_FLAGS = {
+    "interpolate": lambda v: [] if v else ["--no-interpolate"],
+    "refine": lambda v: [] if v else ["--no-refine"],
+    "minmax": lambda v: ["--minmax", str(v)],
+    "point_interpolation": lambda v: [] if v else ["--icp-nearest-points"],
+    "normal_interpolation": lambda v: [] if v else ["--icp-nearest-normals"],
+}
+_ALGORITHM_KERNELS = ("raycasting", "icp")
+
+
+def algorithm_args(space: DesignSpace, design) -> list[str]:
+    """The settings flags that agree with the design's algorithm knobs."""
+    if space.kernel not in _ALGORITHM_KERNELS:
+        return []
+    args: list[str] = []
+    for k, v in zip(space.knobs, design):
+        if k.binary and k.name in _ALGORITHM_FLAGS:
+            args += _ALGORITHM_FLAGS[k.name](v)
+    return args
+
+
 _CL_FIELDS = {"cl_local_mem_bytes": "local_mem_bytes", "cl_private_mem_bytes": "private_mem_bytes",
               "cl_binary_bytes": "binary_bytes", "cl_build_ms": "build_ms",
               "cl_preferred_wg_multiple": "preferred_work_group_multiple",
@@ -138,6 +161,7 @@ class BinaryEvaluator:
         cmd = [self.binary, "run", self.benchmark.input, "--frames", str(self.benchmark.frames),
                "--out", out_dir, "--quiet", "--no-mesh", "--previews", "0"]
         cmd += BACKEND_ARGS[space.kernel](space.binary_knobs(design))
+        cmd += algorithm_args(space, design)
         if self.device and space.kernel != "baseline":
             cmd += ["--device", self.device]
         return cmd + list(space.run_args) + list(self.benchmark.extra_args)

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <map>
+#include <vector>
 
 #include "knobfusion/backend/cpu/cpu_icp_backend.hpp"
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
@@ -34,23 +36,64 @@ std::shared_ptr<ClDevice> shared_device(const std::string& spec) {
   return device;
 }
 
-KnobSet knobs_for(KernelKind kind, const BackendChoice& choice, const PipelineConfig& config) {
-  KnobSet set = choice.preset.empty() ? KnobSet(kind) : knob_preset(choice.preset).get(kind);
-  if (choice.preset.empty()) {
-    if (kind == KernelKind::kRaycast) {
-      set.set("interpolate", config.raycast.interpolate ? 1 : 0);
-      set.set("refine", config.raycast.refine ? 1 : 0);
-      set.set("minmax", config.raycast.minmax);
-    } else if (kind == KernelKind::kIcp) {
-      set.set("point_interpolation", config.icp.interpolate_points ? 1 : 0);
-      set.set("normal_interpolation", config.icp.interpolate_normals ? 1 : 0);
-    }
+// --preset, or the preset made for the device's type.
+std::string effective_preset(const BackendChoice& choice) {
+  if (!choice.preset.empty()) return choice.preset;
+  const std::string& type = shared_device(choice.device)->info().type;
+  return type == "cpu" ? "cpu-fast" : type == "gpu" ? "gpu" : "default";
+}
+
+// The knobs that choose the algorithm rather than how it runs: they follow the pipeline
+// settings, so that the CPU and OpenCL backends run the same algorithm from one config.
+struct AlgorithmKnob {
+  const char* knob;
+  const char* setting;
+  int value;  // the setting's value as the knob's
+};
+
+std::vector<AlgorithmKnob> algorithm_knobs(KernelKind kind, const PipelineConfig& c) {
+  if (kind == KernelKind::kRaycast)
+    return {{"interpolate", "raycast.interpolate", c.raycast.interpolate ? 1 : 0},
+            {"refine", "raycast.refine", c.raycast.refine ? 1 : 0},
+            {"minmax", "raycast.minmax", c.raycast.minmax}};
+  if (kind == KernelKind::kIcp)
+    return {{"point_interpolation", "icp.interpolate_points", c.icp.interpolate_points ? 1 : 0},
+            {"normal_interpolation", "icp.interpolate_normals", c.icp.interpolate_normals ? 1 : 0}};
+  return {};
+}
+
+// Whether "knob=value,..." names `knob`.
+bool names_knob(const std::string& text, const std::string& knob) {
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t end = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, end - at);
+    if (item.substr(0, item.find('=')) == knob) return true;
+    at = end + 1;
   }
+  return false;
+}
+
+KnobSet knobs_for(KernelKind kind, const BackendChoice& choice, const PipelineConfig& config) {
+  const std::string preset = effective_preset(choice);
+  const KnobPreset& p = knob_preset(preset);
   const std::string& text = kind == KernelKind::kFusion     ? choice.fusion_knobs
                             : kind == KernelKind::kRaycast  ? choice.raycast_knobs
                             : kind == KernelKind::kCombined ? choice.combined_knobs
                                                             : choice.icp_knobs;
+  KnobSet set = p.get(kind);
   if (!text.empty()) set = KnobSet::parse_onto(set, text);
+  for (const AlgorithmKnob& a : algorithm_knobs(kind, config)) {
+    const bool from_text = names_knob(text, a.knob);
+    if ((from_text || names_knob(p.text(kind), a.knob)) && set.get(a.knob) != a.value)
+      throw Error(fmt::format(
+          "{} sets {} {}={}, but the settings have {} = {}; the algorithm follows the settings: "
+          "change the setting (its flag or --config) or the knob",
+          from_text ? fmt::format("--knobs-{}", kernel_kind_name(kind))
+                    : fmt::format("preset '{}'", preset),
+          kernel_kind_name(kind), a.knob, set.get(a.knob), a.setting, a.value));
+    set.set(a.knob, a.value);
+  }
   validate_knob_set(set);
   return set;
 }
@@ -95,8 +138,8 @@ std::string describe_backends(const BackendChoice& choice, const PipelineConfig&
 #ifdef KF_HAVE_OPENCL
   if (choice.map_backend == "opencl" || choice.icp_backend == "opencl") {
     const DeviceInfo& d = shared_device(choice.device)->info();
-    out += fmt::format("device {} ({} / {}, {}); ", d.id(), d.platform_name, d.device_name,
-                       d.device_version);
+    out += fmt::format("device {} ({} / {}, {}); preset {}; ", d.id(), d.platform_name,
+                       d.device_name, d.device_version, effective_preset(choice));
     if (choice.map_backend == "opencl") {
       out += knobs_for(KernelKind::kFusion, choice, config).to_string() + "; ";
       out += (choice.combined ? knobs_for(KernelKind::kCombined, choice, config)

@@ -13,8 +13,10 @@ struct BackendChoice {
   std::string map_backend = "cpu";  // fusion, ray casting (and combined)
   std::string icp_backend = "cpu";
   std::string device;  // OpenCL device spec (see ClDevice::open)
-  // OpenCL knobs: a preset (empty: every knob at its default, with the ray-casting and ICP
-  // interpolation knobs taken from the pipeline settings), then per-kernel overrides.
+  // OpenCL knobs: a preset (empty: the one made for the device's type, cpu-fast on a CPU,
+  // gpu on a GPU, else default), then per-kernel overrides. The algorithm knobs (ray casting's
+  // interpolate / refine / minmax, ICP's point and normal interpolation) follow the pipeline
+  // settings; a preset or override that names one with another value is refused.
   std::string preset;
   std::string fusion_knobs, raycast_knobs, combined_knobs, icp_knobs;
   bool combined = false;  // fuse + cast with the Combined kernel

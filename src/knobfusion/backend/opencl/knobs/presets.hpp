@@ -13,6 +13,10 @@ struct KnobPreset {
   KnobSet fusion{KernelKind::kFusion}, raycast{KernelKind::kRaycast},
       combined{KernelKind::kCombined}, icp{KernelKind::kIcp};
   const KnobSet& get(KernelKind kind) const;
+  // The knobs the preset names for a kernel ("knob=value,..."; the others are at their
+  // defaults).
+  const std::string& text(KernelKind kind) const;
+  std::string texts[4];  // by KernelKind's order: fusion, raycast, combined, icp
 };
 
 const std::vector<KnobPreset>& knob_presets();
