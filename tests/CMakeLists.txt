@@ -62,6 +62,15 @@ if(NOT KF_TEST_DIRS)
   add_subdirectory(python)
 endif()
 
+# The GPU check script on this machine's OpenCL device (PoCL here: its fallback), briefly, so
+# that the script a device machine runs is known to work (bench/device/gpu_check.sh).
+if(KF_WITH_OPENCL AND NOT KF_TEST_DIRS)
+  add_test(NAME gpu_check_script
+           COMMAND bash ${PROJECT_SOURCE_DIR}/bench/device/gpu_check.sh ${PROJECT_BINARY_DIR}/gpu_check)
+  set_tests_properties(gpu_check_script PROPERTIES LABELS integration TIMEOUT 600
+    ENVIRONMENT "KF_BUILD=${PROJECT_BINARY_DIR};KF_GPU_FRAMES=10;KF_GPU_PARITY_S=45;KF_GPU_SHARDS=32")
+endif()
+
 add_test(NAME no_x86_intrinsics_in_src
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/src -P ${CMAKE_CURRENT_SOURCE_DIR}/no_intrinsics.cmake)
 set_tests_properties(no_x86_intrinsics_in_src PROPERTIES LABELS unit)

@@ -12,6 +12,9 @@
 #   KF_DATA_DIR    the shared data folder holding tum_fr1_xyz (default: the binary's)
 #   KF_GPU_FRAMES  frames of fr1/xyz per run (default 300; 0 = all 798)
 #   KF_GPU_PARITY_S  seconds allowed for the parity tests (default 240)
+#   KF_GPU_SHARDS  the knob-set sweeps run 1 shard of this many (default 8)
+# Exits non-zero when a parity test or a run fails. A device machine without the build's
+# dependencies needs the build carried to it (KF_BUILD).
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 out=${1:-${OUT:-out/gpu_check}}
@@ -50,12 +53,27 @@ fi
 name=$(awk -v d="$device" '$1 == d {sub(/^ *[0-9]+:[0-9]+ +/, ""); print; exit}' "$out/devices.txt")
 log "device $device: $name"
 
-# Parity on that device, within its time budget (the long sweeps are cut, not failed, by it).
+# Parity on that device, within its time budget: the single suites whole, then one shard in
+# KF_GPU_SHARDS (default 8) of the knob-set sweeps (CI runs them all on PoCL). Cut, not
+# failed, by the budget; stdout line-buffered so that a cut run keeps its log.
 t1=$(date +%s)
-KF_OPENCL_DEVICE=$device timeout "$parity_s" "$parity" --gtest_brief=1 >"$out/parity.log" 2>&1
+quick='*FusionVectorParity*:*FusionColourParity*:*CombinedSplatForms*:*ParityCoverage*:*KnobDefines*'
+sweeps='*FusionParity*:*RaycastParity*:*CombinedParity*:*IcpParity*'
+KF_OPENCL_DEVICE=$device timeout "$parity_s" stdbuf -oL "$parity" --gtest_filter="$quick" \
+  >"$out/parity.log" 2>&1
 parity_rc=$?
-parity_summary=$(grep -E '^\[  (PASSED|FAILED)  \]' "$out/parity.log" | tr '\n' ' ')
-[ "$parity_rc" -eq 124 ] && parity_summary="cut at ${parity_s} s; $(grep -c '^\[       OK \]' "$out/parity.log") tests passed, $(grep -c '^\[  FAILED  \]' "$out/parity.log") failed so far"
+left=$((parity_s - ($(date +%s) - t1)))
+if [ "$parity_rc" -eq 0 ] && [ "$left" -gt 0 ]; then
+  KF_OPENCL_DEVICE=$device GTEST_TOTAL_SHARDS=${KF_GPU_SHARDS:-8} GTEST_SHARD_INDEX=0 \
+    timeout "$left" stdbuf -oL "$parity" --gtest_filter="$sweeps" >>"$out/parity.log" 2>&1
+  parity_rc=$?
+elif [ "$parity_rc" -eq 0 ]; then
+  parity_rc=124
+fi
+passed=$(grep -c '^\[       OK \]' "$out/parity.log")
+failed=$(grep '^\[  FAILED  \] [A-Za-z]' "$out/parity.log" | sort -u | wc -l)
+parity_summary="$passed passed, $failed failed"
+[ "$parity_rc" -eq 124 ] && parity_summary="cut at ${parity_s} s: $parity_summary"
 log "parity: rc $parity_rc, $parity_summary"
 t_parity=$(($(date +%s) - t1))
 
@@ -114,5 +132,12 @@ for entry in sys.argv[10:]:
 (Path(out) / "gpu_check.json").write_text(json.dumps(result, indent=2) + "\n")
 print(json.dumps(result, indent=2))
 PY
+[ $? -eq 0 ] || { log "could not write $out/gpu_check.json"; exit 1; }
 log "done in $(($(date +%s) - t0)) s; results in $out/gpu_check.json"
-[ "$parity_rc" -eq 0 ] || [ "$parity_rc" -eq 124 ]
+# Fails on a parity failure (a cut by the time budget is not one) or a failed run.
+status=0
+[ "$parity_rc" -eq 0 ] || [ "$parity_rc" -eq 124 ] || { log "parity FAILED"; status=1; }
+for entry in "${runs[@]}"; do
+  case $entry in *" failed") log "run ${entry% failed} FAILED"; status=1 ;; esac
+done
+exit $status
