@@ -26,14 +26,17 @@ constexpr const char* kIcpNearest =
     "wg_size=32,pixel_vector=16";
 
 // The pipeline's own choice of backends: the CPU, or PoCL (the first OpenCL device) with the
-// cpu-fast preset, `icp_knobs` on top.
-kf::BackendChoice choice(bool opencl, const std::string& icp_knobs = "") {
-  kf::BackendChoice c;
+// cpu-fast preset, `icp_knobs` on top; `nearest`: ICP with nearest model lookups (the settings
+// the algorithm knobs of kIcpNearest follow).
+kf::PipelineConfig config_for(bool opencl, const std::string& icp_knobs = "",
+                              bool nearest = false) {
+  kf::PipelineConfig c;
   if (opencl) {
-    c.map_backend = c.icp_backend = "opencl";
-    c.preset = "cpu-fast";
-    c.icp_knobs = icp_knobs;
+    c.backend.map = c.backend.icp = "opencl";
+    c.backend.preset = "cpu-fast";
+    c.backend.knobs.icp = icp_knobs;
   }
+  if (nearest) c.icp.interpolate_points = c.icp.interpolate_normals = false;
   return c;
 }
 
@@ -44,7 +47,7 @@ kf::MapBackend* built_map(benchmark::State& state, const Fr1Frames& f, bool open
   std::unique_ptr<kf::MapBackend>& backend = backends[opencl ? 1 : 0];
   if (!backend) {
     try {
-      backend = kf::make_map_backend(choice(opencl), kf::PipelineConfig{}, f.K.width, f.K.height);
+      backend = kf::make_map_backend(config_for(opencl), f.K.width, f.K.height);
     } catch (const kf::Error& e) {
       state.SkipWithError(e.what());
       return nullptr;
@@ -77,8 +80,9 @@ void BM_Track(benchmark::State& state) {
   if (!f) return;
   std::unique_ptr<kf::IcpBackend> icp;
   try {
-    icp = kf::make_icp_backend(choice(state.range(0) > 0, state.range(0) == 2 ? kIcpNearest : ""),
-                               kf::PipelineConfig{}, f->K.width, f->K.height);
+    const bool nearest = state.range(0) == 2;
+    icp = kf::make_icp_backend(config_for(state.range(0) > 0, nearest ? kIcpNearest : "", nearest),
+                               f->K.width, f->K.height);
   } catch (const kf::Error& e) {
     state.SkipWithError(e.what());
     return;

@@ -22,8 +22,6 @@ struct RunCommand {
   std::string out = "out/run";
   std::size_t first = 0;
   std::size_t frames = 0;  // 0 = all
-  BackendChoice backends;
-  std::string backend = "cpu";
   DatasetOptions dataset;
   bool full_resolution = false;
   OutputOptions outputs;
@@ -51,20 +49,16 @@ void write_previews(const RunCommand& cmd, const FrameLog& log, const RgbdFrame*
 
 void execute(RunCommand& cmd) {
   apply_simd_option(cmd.simd);
-  PipelineConfig config = cmd.settings.resolve();
-  config.combined_kernel = config.combined_kernel || cmd.backends.combined;
-  cmd.backends.combined = config.combined_kernel;
+  const PipelineConfig config = cmd.settings.resolve();
   cmd.dataset.half_resolution = !cmd.full_resolution;
   cmd.dataset.load_color = config.fuse_color;
-  if (cmd.backends.map_backend.empty()) cmd.backends.map_backend = cmd.backend;
-  if (cmd.backends.icp_backend.empty()) cmd.backends.icp_backend = cmd.backend;
   cmd.outputs.mesh = !cmd.no_mesh;
 
   const std::unique_ptr<Sequence> sequence = open_input(cmd.input, cmd.dataset);
   const PinholeIntrinsics K = sequence->intrinsics();
   prepare_output_dir(cmd.out);
-  Pipeline pipeline(config, K, make_map_backend(cmd.backends, config, K.width, K.height),
-                    make_icp_backend(cmd.backends, config, K.width, K.height));
+  Pipeline pipeline(config, K, make_map_backend(config, K.width, K.height),
+                    make_icp_backend(config, K.width, K.height));
 
   RunOptions run;
   run.first = cmd.first;
@@ -77,10 +71,10 @@ void execute(RunCommand& cmd) {
   };
   if (!cmd.quiet)
     fmt::print(stderr, "knobfusion: {} frames of {} at {}x{}, {} backend\n", total,
-               sequence->name(), K.width, K.height, cmd.backends.map_backend);
+               sequence->name(), K.width, K.height, config.backend.map);
   const RunSummary summary = run_sequence(pipeline, *sequence, run);
 
-  RunDescription what{cmd.input, cmd.backends, describe_backends(cmd.backends, config)};
+  RunDescription what{cmd.input, describe_backends(config)};
   const nlohmann::json report = make_run_report(what, *sequence, pipeline, summary);
   write_run_outputs(cmd.out, pipeline, sequence->ground_truth(), report, &summary, cmd.outputs);
 
@@ -109,30 +103,6 @@ void add_run_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--frames", cmd->frames, "number of frames to process (0 = all)")
       ->capture_default_str();
-  sub->add_option("--backend", cmd->backend, "backend of every stage: cpu or opencl")
-      ->check(CLI::IsMember({"cpu", "opencl"}))
-      ->capture_default_str();
-  sub->add_option("--map-backend", cmd->backends.map_backend,
-                  "backend of fusion and ray casting (overrides --backend)")
-      ->check(CLI::IsMember({"cpu", "opencl"}));
-  sub->add_option("--icp-backend", cmd->backends.icp_backend,
-                  "backend of ICP (overrides --backend)")
-      ->check(CLI::IsMember({"cpu", "opencl"}));
-  cmd->backends.map_backend.clear();
-  cmd->backends.icp_backend.clear();
-  sub->add_option(
-      "--device", cmd->backends.device,
-      "OpenCL device: index 'P:D' or part of its name (default: first GPU, else first device)");
-  sub->add_option("--preset", cmd->backends.preset,
-                  "OpenCL knob preset: default, cpu-fast, gpu, paper-de1-best, fpga-de1-like "
-                  "(`knobfusion knobs presets` lists them)");
-  sub->add_option("--knobs-fusion", cmd->backends.fusion_knobs,
-                  "Depth Fusion knob set, e.g. 'xyz_loop=wi,cache_voxels=1' or @file.json");
-  sub->add_option("--knobs-raycast", cmd->backends.raycast_knobs, "Ray Casting knob set");
-  sub->add_option("--knobs-combined", cmd->backends.combined_knobs, "Combined kernel knob set");
-  sub->add_option("--knobs-icp", cmd->backends.icp_knobs, "ICP knob set");
-  sub->add_flag("--combined", cmd->backends.combined,
-                "fuse and ray cast with the paper's Combined kernel (Algorithm 1)");
   sub->add_flag("--full-resolution", cmd->full_resolution,
                 "keep 640x480 input (default: halve to 320x240 as the paper)");
   sub->add_option("--intrinsics", cmd->dataset.intrinsics_preset,

@@ -19,7 +19,6 @@ namespace {
 
 struct ServeCommand {
   server::ServerOptions server;
-  std::string backend = "cpu";
   std::string ports_file;
   double max_payload_mb = 16;
   bool no_mesh = false;
@@ -31,11 +30,6 @@ void execute(ServeCommand& cmd) {
   apply_simd_option(cmd.simd);
   server::ServerOptions& o = cmd.server;
   o.session.config = cmd.settings.resolve();
-  o.session.config.combined_kernel =
-      o.session.config.combined_kernel || o.session.backends.combined;
-  o.session.backends.combined = o.session.config.combined_kernel;
-  if (o.session.backends.map_backend.empty()) o.session.backends.map_backend = cmd.backend;
-  if (o.session.backends.icp_backend.empty()) o.session.backends.icp_backend = cmd.backend;
   o.session.outputs.mesh = !cmd.no_mesh;
   o.limits.max_payload_bytes = static_cast<std::uint32_t>(cmd.max_payload_mb * (1 << 20));
   server::check_bind_policy(o);
@@ -108,21 +102,6 @@ void add_serve_command(CLI::App& app) {
   sub->add_option("--max-payload-mb", cmd->max_payload_mb, "largest accepted message (MiB)")
       ->check(CLI::Range(0.01, 1024.0))
       ->capture_default_str();
-  sub->add_option("--backend", cmd->backend, "backend of every stage: cpu or opencl")
-      ->check(CLI::IsMember({"cpu", "opencl"}))
-      ->capture_default_str();
-  sub->add_option("--map-backend", o.session.backends.map_backend, "fusion and ray casting backend")
-      ->check(CLI::IsMember({"cpu", "opencl"}));
-  sub->add_option("--icp-backend", o.session.backends.icp_backend, "ICP backend")
-      ->check(CLI::IsMember({"cpu", "opencl"}));
-  sub->add_option("--device", o.session.backends.device, "OpenCL device");
-  sub->add_option("--preset", o.session.backends.preset, "OpenCL knob preset");
-  sub->add_option("--knobs-fusion", o.session.backends.fusion_knobs, "Depth Fusion knob set");
-  sub->add_option("--knobs-raycast", o.session.backends.raycast_knobs, "Ray Casting knob set");
-  sub->add_option("--knobs-combined", o.session.backends.combined_knobs, "Combined knob set");
-  sub->add_option("--knobs-icp", o.session.backends.icp_knobs, "ICP knob set");
-  sub->add_flag("--combined", o.session.backends.combined,
-                "fuse and ray cast with the Combined kernel");
   sub->add_flag("--no-mesh", cmd->no_mesh, "skip marching cubes at shutdown");
   sub->add_flag("--mesh-ascii", o.session.outputs.mesh_ascii, "write the mesh as ASCII PLY");
   add_simd_option(sub, cmd->simd);

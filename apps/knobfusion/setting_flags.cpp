@@ -27,6 +27,44 @@ void SettingFlags::add_to(CLI::App* app) {
                   "override it")
       ->check(CLI::ExistingFile);
 
+  // Backends: --backend first, so that --map-backend / --icp-backend override it.
+  auto* backends =
+      app->add_option_group("Backends", "which backend runs each stage; OpenCL designs");
+  add<std::string>(
+      backends, "--backend", "backend of every stage: cpu or opencl", d.backend.map,
+      [](PipelineConfig& c, const std::string& v) { c.backend.map = c.backend.icp = v; });
+  bindings_.back().option->check(CLI::IsMember({"cpu", "opencl"}));
+  add<std::string>(backends, "--map-backend",
+                   "backend of fusion and ray casting (overrides --backend)", d.backend.map,
+                   [](PipelineConfig& c, const std::string& v) { c.backend.map = v; });
+  bindings_.back().option->check(CLI::IsMember({"cpu", "opencl"}));
+  add<std::string>(backends, "--icp-backend", "backend of ICP (overrides --backend)", d.backend.icp,
+                   [](PipelineConfig& c, const std::string& v) { c.backend.icp = v; });
+  bindings_.back().option->check(CLI::IsMember({"cpu", "opencl"}));
+  add<std::string>(
+      backends, "--device",
+      "OpenCL device: index 'P:D' or part of its name (default: first GPU, else first device)",
+      d.backend.device, [](PipelineConfig& c, const std::string& v) { c.backend.device = v; });
+  add<std::string>(backends, "--preset",
+                   "OpenCL knob preset: default, cpu-fast, gpu, paper-de1-best, fpga-de1-like "
+                   "(`knobfusion knobs presets`; default: the device type's, cpu-fast or gpu)",
+                   d.backend.preset,
+                   [](PipelineConfig& c, const std::string& v) { c.backend.preset = v; });
+  add<std::string>(backends, "--knobs-fusion",
+                   "Depth Fusion knob set onto the preset's, e.g. 'xyz_loop=wi,cache_voxels=1'",
+                   d.backend.knobs.fusion,
+                   [](PipelineConfig& c, const std::string& v) { c.backend.knobs.fusion = v; });
+  add<std::string>(backends, "--knobs-raycast", "Ray Casting knob set", d.backend.knobs.raycast,
+                   [](PipelineConfig& c, const std::string& v) { c.backend.knobs.raycast = v; });
+  add<std::string>(backends, "--knobs-combined", "Combined kernel knob set",
+                   d.backend.knobs.combined,
+                   [](PipelineConfig& c, const std::string& v) { c.backend.knobs.combined = v; });
+  add<std::string>(backends, "--knobs-icp", "ICP knob set", d.backend.knobs.icp,
+                   [](PipelineConfig& c, const std::string& v) { c.backend.knobs.icp = v; });
+  add_switch(backends, "--combined",
+             "fuse and ray cast with the paper's Combined kernel (Algorithm 1)",
+             [](PipelineConfig& c) { c.backend.combined = true; });
+
   auto* map = app->add_option_group("Map", "the TSDF map (paper defaults)");
   add<float>(map, "--voxel-size", "voxel edge in metres", d.map.voxel_size_m,
              [](PipelineConfig& c, const float& v) { c.map.voxel_size_m = v; });
@@ -172,6 +210,8 @@ PipelineConfig SettingFlags::resolve() const {
   for (const Binding& b : bindings_)
     if (b.option->count() > 0) b.apply(config);
   config.map.validate();
+  validate(config.icp);
+  validate(config.backend);
   return config;
 }
 

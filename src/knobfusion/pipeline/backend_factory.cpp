@@ -37,7 +37,7 @@ std::shared_ptr<ClDevice> shared_device(const std::string& spec) {
 }
 
 // --preset, or the preset made for the device's type.
-std::string effective_preset(const BackendChoice& choice) {
+std::string effective_preset(const BackendConfig& choice) {
   if (!choice.preset.empty()) return choice.preset;
   const std::string& type = shared_device(choice.device)->info().type;
   return type == "cpu" ? "cpu-fast" : type == "gpu" ? "gpu" : "default";
@@ -74,13 +74,14 @@ bool names_knob(const std::string& text, const std::string& knob) {
   return false;
 }
 
-KnobSet knobs_for(KernelKind kind, const BackendChoice& choice, const PipelineConfig& config) {
+KnobSet knobs_for(KernelKind kind, const PipelineConfig& config) {
+  const BackendConfig& choice = config.backend;
   const std::string preset = effective_preset(choice);
   const KnobPreset& p = knob_preset(preset);
-  const std::string& text = kind == KernelKind::kFusion     ? choice.fusion_knobs
-                            : kind == KernelKind::kRaycast  ? choice.raycast_knobs
-                            : kind == KernelKind::kCombined ? choice.combined_knobs
-                                                            : choice.icp_knobs;
+  const std::string& text = kind == KernelKind::kFusion     ? choice.knobs.fusion
+                            : kind == KernelKind::kRaycast  ? choice.knobs.raycast
+                            : kind == KernelKind::kCombined ? choice.knobs.combined
+                                                            : choice.knobs.icp;
   KnobSet set = p.get(kind);
   if (!text.empty()) set = KnobSet::parse_onto(set, text);
   for (const AlgorithmKnob& a : algorithm_knobs(kind, config)) {
@@ -101,54 +102,54 @@ KnobSet knobs_for(KernelKind kind, const BackendChoice& choice, const PipelineCo
 }  // namespace
 #endif
 
-std::unique_ptr<MapBackend> make_map_backend(const BackendChoice& choice,
-                                             const PipelineConfig& config, int width, int height) {
-  if (choice.map_backend == "cpu") return std::make_unique<CpuMapBackend>(config.map);
-  if (choice.map_backend == "opencl") {
+std::unique_ptr<MapBackend> make_map_backend(const PipelineConfig& config, int width, int height) {
+  const BackendConfig& choice = config.backend;
+  if (choice.map == "cpu") return std::make_unique<CpuMapBackend>(config.map);
+  if (choice.map == "opencl") {
 #ifdef KF_HAVE_OPENCL
     OpenClMapKnobs knobs;
-    knobs.fusion = knobs_for(KernelKind::kFusion, choice, config);
-    knobs.raycast = knobs_for(KernelKind::kRaycast, choice, config);
-    knobs.combined = knobs_for(KernelKind::kCombined, choice, config);
+    knobs.fusion = knobs_for(KernelKind::kFusion, config);
+    knobs.raycast = knobs_for(KernelKind::kRaycast, config);
+    knobs.combined = knobs_for(KernelKind::kCombined, config);
     return std::make_unique<OpenClMapBackend>(config.map, shared_device(choice.device), knobs,
                                               width, height);
 #else
     throw Error("this build has no OpenCL backend (configure with -DKF_WITH_OPENCL=ON)");
 #endif
   }
-  throw Error(fmt::format("unknown map backend '{}' (cpu, opencl)", choice.map_backend));
+  throw Error(fmt::format("unknown map backend '{}' (cpu, opencl)", choice.map));
 }
 
-std::unique_ptr<IcpBackend> make_icp_backend(const BackendChoice& choice,
-                                             const PipelineConfig& config, int width, int height) {
-  if (choice.icp_backend == "cpu") return std::make_unique<CpuIcpBackend>();
-  if (choice.icp_backend == "opencl") {
+std::unique_ptr<IcpBackend> make_icp_backend(const PipelineConfig& config, int width, int height) {
+  const BackendConfig& choice = config.backend;
+  if (choice.icp == "cpu") return std::make_unique<CpuIcpBackend>();
+  if (choice.icp == "opencl") {
 #ifdef KF_HAVE_OPENCL
-    return std::make_unique<OpenClIcpBackend>(
-        shared_device(choice.device), knobs_for(KernelKind::kIcp, choice, config), width, height);
+    return std::make_unique<OpenClIcpBackend>(shared_device(choice.device),
+                                              knobs_for(KernelKind::kIcp, config), width, height);
 #else
     throw Error("this build has no OpenCL backend (configure with -DKF_WITH_OPENCL=ON)");
 #endif
   }
-  throw Error(fmt::format("unknown ICP backend '{}' (cpu, opencl)", choice.icp_backend));
+  throw Error(fmt::format("unknown ICP backend '{}' (cpu, opencl)", choice.icp));
 }
 
-std::string describe_backends(const BackendChoice& choice, const PipelineConfig& config) {
+std::string describe_backends(const PipelineConfig& config) {
   std::string out;
 #ifdef KF_HAVE_OPENCL
-  if (choice.map_backend == "opencl" || choice.icp_backend == "opencl") {
+  const BackendConfig& choice = config.backend;
+  if (choice.map == "opencl" || choice.icp == "opencl") {
     const DeviceInfo& d = shared_device(choice.device)->info();
     out += fmt::format("device {} ({} / {}, {}); preset {}; ", d.id(), d.platform_name,
                        d.device_name, d.device_version, effective_preset(choice));
-    if (choice.map_backend == "opencl") {
-      out += knobs_for(KernelKind::kFusion, choice, config).to_string() + "; ";
-      out += (choice.combined ? knobs_for(KernelKind::kCombined, choice, config)
-                              : knobs_for(KernelKind::kRaycast, choice, config))
+    if (choice.map == "opencl") {
+      out += knobs_for(KernelKind::kFusion, config).to_string() + "; ";
+      out += (choice.combined ? knobs_for(KernelKind::kCombined, config)
+                              : knobs_for(KernelKind::kRaycast, config))
                  .to_string() +
              "; ";
     }
-    if (choice.icp_backend == "opencl")
-      out += knobs_for(KernelKind::kIcp, choice, config).to_string();
+    if (choice.icp == "opencl") out += knobs_for(KernelKind::kIcp, config).to_string();
   }
 #endif
   return out;

@@ -31,9 +31,12 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(RaycastSettings, interpolate, re
                                                 max_depth_m)
 NLOHMANN_JSON_SERIALIZE_ENUM(PoseSource, {{PoseSource::kTracking, "tracking"},
                                           {PoseSource::kGroundTruth, "gt"}})
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(BackendKnobs, fusion, raycast, combined, icp)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(BackendConfig, map, icp, device, preset, knobs,
+                                                combined)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PipelineConfig, map, preprocess, icp, raycast,
                                                 pose_source, start_at_ground_truth, fuse_color,
-                                                min_valid_fraction, motion_prior)
+                                                backend, min_valid_fraction, motion_prior)
 
 namespace {
 
@@ -71,6 +74,7 @@ void apply_json(PipelineConfig& config, const nlohmann::json& j, const std::stri
   config.map.validate();
   try {
     validate(config.icp);
+    validate(config.backend);
   } catch (const Error& e) {
     throw Error(fmt::format("{}: {}", source, e.what()));
   }

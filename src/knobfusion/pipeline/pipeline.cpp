@@ -101,7 +101,7 @@ void Pipeline::fuse_and_cast(const DepthImage& depth, const RgbdFrame& frame, co
     ScopedStageTimer t(timings_, "allocate");
     result.allocation = map_->allocate(map_frame);
   }
-  if (config_.combined_kernel) {
+  if (config_.backend.combined) {
     ScopedStageTimer t(timings_, "combined");
     map_->integrate_and_cast(map_frame, raycast_);
   } else {

@@ -5,6 +5,7 @@
 
 #include "knobfusion/backend/raycast_types.hpp"
 #include "knobfusion/map/map_config.hpp"
+#include "knobfusion/pipeline/backend_config.hpp"
 #include "knobfusion/pipeline/preprocess.hpp"
 #include "knobfusion/tracking/icp_tracker.hpp"
 
@@ -20,8 +21,7 @@ struct PipelineConfig {
   PoseSource pose_source = PoseSource::kTracking;
   bool start_at_ground_truth = false;  // first pose from the ground truth instead of identity
   bool fuse_color = false;
-  // Fuse and cast with the paper's Combined kernel (Algorithm 1) instead of fuse + ray cast.
-  bool combined_kernel = false;
+  BackendConfig backend;
   // Frames with fewer valid depth readings than this fraction are skipped as corrupt.
   double min_valid_fraction = 0.05;
   // Initial estimate of ICP: the last pose moved on by this fraction of the last frame-to-frame

@@ -62,10 +62,11 @@ nlohmann::json make_run_report(const RunDescription& what, const Sequence& seque
   report["input"] = what.input;
   report["sequence"] = sequence.name();
   report["intrinsics"] = sequence.intrinsics().to_string();
-  report["backends"] = {{"map", what.backends.map_backend},
-                        {"icp", what.backends.icp_backend},
-                        {"combined", what.backends.combined},
-                        {"device", what.backends.device},
+  const BackendConfig& backend = pipeline.config().backend;
+  report["backends"] = {{"map", backend.map},
+                        {"icp", backend.icp},
+                        {"combined", backend.combined},
+                        {"device", backend.device},
                         {"details", what.backend_details}};
   report["simd"] = {{"target", simd_target_name(active_simd_target())},
                     {"description", active_simd_description()}};

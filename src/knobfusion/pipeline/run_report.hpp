@@ -14,8 +14,7 @@ namespace kf {
 
 struct RunDescription {
   std::string input;
-  BackendChoice backends;
-  std::string backend_details;  // e.g. the OpenCL device and knob sets
+  std::string backend_details;  // describe_backends(): the OpenCL device, preset and knob sets
 };
 
 nlohmann::json make_run_report(const RunDescription& what, const Sequence& sequence,

@@ -25,7 +25,6 @@ using Clock = std::chrono::steady_clock;
 
 struct SessionOptions {
   PipelineConfig config;
-  BackendChoice backends;
   std::size_t queue_capacity = 2;
   std::string out_dir = "out/serve";
   OutputOptions outputs;

@@ -15,9 +15,10 @@ namespace kf::test {
 
 inline std::unique_ptr<Pipeline> make_cpu_pipeline(const PipelineConfig& config,
                                                    const PinholeIntrinsics& K) {
-  const BackendChoice cpu;
-  return std::make_unique<Pipeline>(config, K, make_map_backend(cpu, config, K.width, K.height),
-                                    make_icp_backend(cpu, config, K.width, K.height));
+  PipelineConfig cpu = config;
+  cpu.backend = BackendConfig{};
+  return std::make_unique<Pipeline>(cpu, K, make_map_backend(cpu, K.width, K.height),
+                                    make_icp_backend(cpu, K.width, K.height));
 }
 
 inline RunSummary run_quietly(Pipeline& pipeline, const Sequence& sequence,

@@ -25,8 +25,16 @@ TEST(ConfigJson, RoundTripsEverySetting) {
   config.icp.robust_kernel = RobustKernel::kTukey;
   config.icp.iteration_max_rotation_deg = 4.5;
   config.icp.frame_max_translation_m = 0.2;
+  config.backend.map = "opencl";
+  config.backend.preset = "gpu";
+  config.backend.knobs.fusion = "xyz_loop=wi";
+  config.backend.combined = true;
   const nlohmann::json j = to_json_value(config);
   EXPECT_EQ(j["icp"]["robust_kernel"], "tukey");
+  EXPECT_EQ(j["backend"]["map"], "opencl");
+  EXPECT_EQ(j["backend"]["icp"], "cpu");
+  EXPECT_EQ(j["backend"]["knobs"]["fusion"], "xyz_loop=wi");
+  EXPECT_EQ(j["backend"]["combined"], true);
   PipelineConfig back;
   apply_json(back, j, "round trip");
   EXPECT_EQ(to_json_value(back), j);
@@ -45,6 +53,9 @@ TEST(ConfigJson, RefusesUnknownKeysAndBadValuesNamingThem) {
   EXPECT_NE(range.find("my.json"), std::string::npos) << range;
   EXPECT_NE(range.find("iteration_max_rotation_deg"), std::string::npos) << range;
   EXPECT_EQ(error_of({{"icp", {{"termination", 0.0}}}}), "");
+  const std::string backend = error_of({{"backend", {{"icp", "cuda"}}}});
+  EXPECT_NE(backend.find("backend.icp"), std::string::npos) << backend;
+  EXPECT_NE(backend.find("cuda"), std::string::npos) << backend;
 }
 
 }  // namespace
