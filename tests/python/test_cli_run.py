@@ -32,9 +32,11 @@ def test_run_writes_every_output(kf_binary, tmp_path):
 
 
 def test_opencl_backend_gives_the_cpu_trajectory(kf_binary, tmp_path):
-    cpu, cl = tmp_path / "cpu", tmp_path / "cl"
+    cpu, cl, fast = tmp_path / "cpu", tmp_path / "cl", tmp_path / "fast"
     assert run(kf_binary, "run", TINY, "--out", cpu, "--quiet", "--no-mesh").returncode == 0
-    r = run(kf_binary, "run", TINY, "--out", cl, "--quiet", "--no-mesh", "--backend", "opencl")
+    # The default designs: the scalar kernels, closest to the CPU backend.
+    r = run(kf_binary, "run", TINY, "--out", cl, "--quiet", "--no-mesh", "--backend", "opencl",
+            "--preset", "default")
     if "no OpenCL platform" in r.stderr:
         pytest.skip("no OpenCL device")
     assert r.returncode == 0, r.stderr
@@ -44,6 +46,30 @@ def test_opencl_backend_gives_the_cpu_trajectory(kf_binary, tmp_path):
     assert report["kernels"]["fuse"]["launches"] == 12
     assert report["kernels"]["icp_terms"]["launches"] > 12
     assert "fusion:" in report["backends"]["details"]
+    # Without --preset: the device type's (PoCL is a CPU device: cpu-fast), named in the report;
+    # its vector reductions sum in another order, so the poses agree less tightly.
+    r = run(kf_binary, "run", TINY, "--out", fast, "--quiet", "--no-mesh", "--backend", "opencl")
+    assert r.returncode == 0, r.stderr
+    report = json.loads((fast / "report.json").read_text())
+    device_type = "cpu-fast" if "(cpu," in run(kf_binary, "devices").stdout else "gpu"
+    assert f"preset {device_type};" in report["backends"]["details"]
+    c = read_tum(fast / "trajectory.txt")
+    assert np.abs(a[:, 1:4] - c[:, 1:4]).max() < 5e-3
+
+
+def test_a_preset_that_contradicts_the_settings_is_refused(kf_binary, tmp_path):
+    config = tmp_path / "config.json"
+    config.write_text(json.dumps({"backend": {"map": "opencl", "preset": "fpga-de1-like"}}))
+    r = run(kf_binary, "run", TINY, "--out", tmp_path / "o", "--quiet", "--config", config)
+    if "no OpenCL platform" in r.stderr:
+        pytest.skip("no OpenCL device")
+    assert r.returncode != 0
+    assert "preset 'fpga-de1-like' sets raycast interpolate=0" in r.stderr
+    assert "raycast.interpolate = 1" in r.stderr
+    # With the settings the preset's algorithm needs, it runs.
+    r = run(kf_binary, "run", TINY, "--out", tmp_path / "o", "--quiet", "--config", config,
+            "--no-interpolate", "--no-refine", "--icp-nearest-points", "--frames", "3")
+    assert r.returncode == 0, r.stderr
 
 
 def test_combined_kernel_runs(kf_binary, tmp_path):
