@@ -162,6 +162,20 @@ HWY_INLINE MF lane_ne(VF a, VF b) {
   return hn::Not(hn::Eq(a, b));
 }
 
+// ---- Rows ----
+
+// row + x0, or, where fewer than a vector's lanes are left in the row, those elements copied to
+// `tail` and padded with zeros (for depth: holes), so that a whole vector can be loaded.
+template <class T, std::size_t N>
+HWY_INLINE const T* row_or_padded_tail(const T* row, int x0, int width, T (&tail)[N]) {
+  static_assert(N >= static_cast<std::size_t>(kMaxLanes), "room for a whole vector");
+  const int left = width - x0;
+  if (left >= static_cast<int>(hn::Lanes(DF()))) return row + x0;
+  std::memset(tail, 0, sizeof(tail));
+  std::memcpy(tail, row + x0, static_cast<std::size_t>(left) * sizeof(T));
+  return tail;
+}
+
 // ---- 3-vectors and poses ----
 
 // A kf_float3 per lane, as components.

@@ -5,8 +5,6 @@
 #include <hwy/foreach_target.h>  // must come before highway.h
 #include <hwy/highway.h>
 
-#include <cstring>
-
 #include "knobfusion/core/lane_ops-inl.h"
 #include "knobfusion/map/band_segments.hpp"
 
@@ -38,17 +36,8 @@ void BandSegmentsRowLanes(const BandGeometry& g, const float* ray_x, float ray_y
   alignas(HWY_MAX_BYTES) float tail_ray[HWY_MAX_BYTES / sizeof(float)];
   out.count = 0;
   for (int x0 = 0; x0 < width; x0 += n) {
-    const float* dp = depth_row_m + x0;
-    const float* rp = ray_x + x0;
-    if (width - x0 < n) {
-      const std::size_t m = static_cast<std::size_t>(width - x0);
-      std::memset(tail_d, 0, sizeof(tail_d));
-      std::memset(tail_ray, 0, sizeof(tail_ray));
-      std::memcpy(tail_d, dp, m * sizeof(float));
-      std::memcpy(tail_ray, rp, m * sizeof(float));
-      dp = tail_d;
-      rp = tail_ray;
-    }
+    const float* dp = row_or_padded_tail(depth_row_m, x0, width, tail_d);
+    const float* rp = row_or_padded_tail(ray_x, x0, width, tail_ray);
     const VF depth = hn::LoadU(d, dp);
     const MF valid = hn::Gt(depth, zero);
     if (hn::AllFalse(d, valid)) continue;

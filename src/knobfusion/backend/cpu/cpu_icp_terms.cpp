@@ -144,23 +144,9 @@ void RowTermsLanes(const IcpTermInputs& in, int y, IcpRowTerms& out) {
   alignas(HWY_MAX_BYTES) kf_float4 tail_n[HWY_MAX_BYTES / sizeof(float)];
   out.count = 0;
   for (int x0 = 0; x0 < width; x0 += n) {
-    const float* dp = d_row + x0;
-    const float* rp = in.ray_x + x0;
-    const kf_float4* np = n_row != nullptr ? n_row + x0 : nullptr;
-    if (width - x0 < n) {
-      const std::size_t m = static_cast<std::size_t>(width - x0);
-      std::memset(tail_d, 0, sizeof(tail_d));
-      std::memset(tail_ray, 0, sizeof(tail_ray));
-      std::memcpy(tail_d, dp, m * sizeof(float));
-      std::memcpy(tail_ray, rp, m * sizeof(float));
-      dp = tail_d;
-      rp = tail_ray;
-      if (np != nullptr) {
-        std::memset(tail_n, 0, sizeof(tail_n));
-        std::memcpy(tail_n, np, m * sizeof(kf_float4));
-        np = tail_n;
-      }
-    }
+    const float* dp = row_or_padded_tail(d_row, x0, width, tail_d);
+    const float* rp = row_or_padded_tail(in.ray_x, x0, width, tail_ray);
+    const kf_float4* np = n_row != nullptr ? row_or_padded_tail(n_row, x0, width, tail_n) : nullptr;
     const VF depth = hn::LoadU(d, dp);
     MF keep = hn::Gt(depth, zero);  // !(d > 0) has no reading
     if (hn::AllFalse(d, keep)) continue;
