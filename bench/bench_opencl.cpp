@@ -28,6 +28,12 @@ constexpr const char* kIcpNearest =
 // The pipeline's own choice of backends: the CPU, or PoCL (the first OpenCL device) with the
 // cpu-fast preset, `icp_knobs` on top; `nearest`: ICP with nearest model lookups (the settings
 // the algorithm knobs of kIcpNearest follow).
+// The benchmarks' devices (every backend of the process on PoCL shares one context).
+kf::DeviceRegistry& devices() {
+  static kf::DeviceRegistry registry;
+  return registry;
+}
+
 kf::PipelineConfig config_for(bool opencl, const std::string& icp_knobs = "",
                               bool nearest = false) {
   kf::PipelineConfig c;
@@ -47,7 +53,7 @@ kf::MapBackend* built_map(benchmark::State& state, const Fr1Frames& f, bool open
   std::unique_ptr<kf::MapBackend>& backend = backends[opencl ? 1 : 0];
   if (!backend) {
     try {
-      backend = kf::make_map_backend(config_for(opencl), f.K.width, f.K.height);
+      backend = kf::make_map_backend(config_for(opencl), devices(), f.K.width, f.K.height);
     } catch (const kf::Error& e) {
       state.SkipWithError(e.what());
       return nullptr;
@@ -82,7 +88,7 @@ void BM_Track(benchmark::State& state) {
   try {
     const bool nearest = state.range(0) == 2;
     icp = kf::make_icp_backend(config_for(state.range(0) > 0, nearest ? kIcpNearest : "", nearest),
-                               f->K.width, f->K.height);
+                               devices(), f->K.width, f->K.height);
   } catch (const kf::Error& e) {
     state.SkipWithError(e.what());
     return;

@@ -57,8 +57,9 @@ void execute(RunCommand& cmd) {
   const std::unique_ptr<Sequence> sequence = open_input(cmd.input, cmd.dataset);
   const PinholeIntrinsics K = sequence->intrinsics();
   prepare_output_dir(cmd.out);
-  Pipeline pipeline(config, K, make_map_backend(config, K.width, K.height),
-                    make_icp_backend(config, K.width, K.height));
+  DeviceRegistry devices;
+  Pipeline pipeline(config, K, make_map_backend(config, devices, K.width, K.height),
+                    make_icp_backend(config, devices, K.width, K.height));
 
   RunOptions run;
   run.first = cmd.first;
@@ -74,7 +75,7 @@ void execute(RunCommand& cmd) {
                sequence->name(), K.width, K.height, config.backend.map);
   const RunSummary summary = run_sequence(pipeline, *sequence, run);
 
-  RunDescription what{cmd.input, describe_backends(config)};
+  RunDescription what{cmd.input, describe_backends(config, devices)};
   const nlohmann::json report = make_run_report(what, *sequence, pipeline, summary);
   write_run_outputs(cmd.out, pipeline, sequence->ground_truth(), report, &summary, cmd.outputs);
 

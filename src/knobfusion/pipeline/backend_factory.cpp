@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <mutex>
 #include <vector>
 
 #include "knobfusion/backend/cpu/cpu_icp_backend.hpp"
@@ -25,21 +26,32 @@ bool opencl_available() {
 #endif
 }
 
+struct DeviceRegistry::Devices {
+  std::mutex mutex;
+  std::map<std::string, std::shared_ptr<ClDevice>> by_spec;
+};
+
+DeviceRegistry::DeviceRegistry() : devices_(std::make_unique<Devices>()) {}
+DeviceRegistry::~DeviceRegistry() = default;
+
+std::shared_ptr<ClDevice> DeviceRegistry::device(const std::string& spec) {
+#ifdef KF_HAVE_OPENCL
+  const std::lock_guard<std::mutex> lock(devices_->mutex);
+  std::shared_ptr<ClDevice>& device = devices_->by_spec[spec];
+  if (!device) device = ClDevice::open(spec);
+  return device;
+#else
+  throw Error(fmt::format("no OpenCL device '{}': this build has no OpenCL backend", spec));
+#endif
+}
+
 #ifdef KF_HAVE_OPENCL
 namespace {
 
-// One device (context, queue, program cache) per spec for the whole process.
-std::shared_ptr<ClDevice> shared_device(const std::string& spec) {
-  static std::map<std::string, std::shared_ptr<ClDevice>> devices;
-  auto& device = devices[spec];
-  if (!device) device = ClDevice::open(spec);
-  return device;
-}
-
 // --preset, or the preset made for the device's type.
-std::string effective_preset(const BackendConfig& choice) {
+std::string effective_preset(const BackendConfig& choice, DeviceRegistry& devices) {
   if (!choice.preset.empty()) return choice.preset;
-  const std::string& type = shared_device(choice.device)->info().type;
+  const std::string& type = devices.device(choice.device)->info().type;
   return type == "cpu" ? "cpu-fast" : type == "gpu" ? "gpu" : "default";
 }
 
@@ -74,9 +86,9 @@ bool names_knob(const std::string& text, const std::string& knob) {
   return false;
 }
 
-KnobSet knobs_for(KernelKind kind, const PipelineConfig& config) {
+KnobSet knobs_for(KernelKind kind, const PipelineConfig& config, DeviceRegistry& devices) {
   const BackendConfig& choice = config.backend;
-  const std::string preset = effective_preset(choice);
+  const std::string preset = effective_preset(choice, devices);
   const KnobPreset& p = knob_preset(preset);
   const std::string& text = kind == KernelKind::kFusion     ? choice.knobs.fusion
                             : kind == KernelKind::kRaycast  ? choice.knobs.raycast
@@ -102,16 +114,17 @@ KnobSet knobs_for(KernelKind kind, const PipelineConfig& config) {
 }  // namespace
 #endif
 
-std::unique_ptr<MapBackend> make_map_backend(const PipelineConfig& config, int width, int height) {
+std::unique_ptr<MapBackend> make_map_backend(const PipelineConfig& config, DeviceRegistry& devices,
+                                             int width, int height) {
   const BackendConfig& choice = config.backend;
   if (choice.map == "cpu") return std::make_unique<CpuMapBackend>(config.map);
   if (choice.map == "opencl") {
 #ifdef KF_HAVE_OPENCL
     OpenClMapKnobs knobs;
-    knobs.fusion = knobs_for(KernelKind::kFusion, config);
-    knobs.raycast = knobs_for(KernelKind::kRaycast, config);
-    knobs.combined = knobs_for(KernelKind::kCombined, config);
-    return std::make_unique<OpenClMapBackend>(config.map, shared_device(choice.device), knobs,
+    knobs.fusion = knobs_for(KernelKind::kFusion, config, devices);
+    knobs.raycast = knobs_for(KernelKind::kRaycast, config, devices);
+    knobs.combined = knobs_for(KernelKind::kCombined, config, devices);
+    return std::make_unique<OpenClMapBackend>(config.map, devices.device(choice.device), knobs,
                                               width, height);
 #else
     throw Error("this build has no OpenCL backend (configure with -DKF_WITH_OPENCL=ON)");
@@ -120,13 +133,14 @@ std::unique_ptr<MapBackend> make_map_backend(const PipelineConfig& config, int w
   throw Error(fmt::format("unknown map backend '{}' (cpu, opencl)", choice.map));
 }
 
-std::unique_ptr<IcpBackend> make_icp_backend(const PipelineConfig& config, int width, int height) {
+std::unique_ptr<IcpBackend> make_icp_backend(const PipelineConfig& config, DeviceRegistry& devices,
+                                             int width, int height) {
   const BackendConfig& choice = config.backend;
   if (choice.icp == "cpu") return std::make_unique<CpuIcpBackend>();
   if (choice.icp == "opencl") {
 #ifdef KF_HAVE_OPENCL
-    return std::make_unique<OpenClIcpBackend>(shared_device(choice.device),
-                                              knobs_for(KernelKind::kIcp, config), width, height);
+    return std::make_unique<OpenClIcpBackend>(
+        devices.device(choice.device), knobs_for(KernelKind::kIcp, config, devices), width, height);
 #else
     throw Error("this build has no OpenCL backend (configure with -DKF_WITH_OPENCL=ON)");
 #endif
@@ -134,22 +148,22 @@ std::unique_ptr<IcpBackend> make_icp_backend(const PipelineConfig& config, int w
   throw Error(fmt::format("unknown ICP backend '{}' (cpu, opencl)", choice.icp));
 }
 
-std::string describe_backends(const PipelineConfig& config) {
+std::string describe_backends(const PipelineConfig& config, DeviceRegistry& devices) {
   std::string out;
 #ifdef KF_HAVE_OPENCL
   const BackendConfig& choice = config.backend;
   if (choice.map == "opencl" || choice.icp == "opencl") {
-    const DeviceInfo& d = shared_device(choice.device)->info();
+    const DeviceInfo& d = devices.device(choice.device)->info();
     out += fmt::format("device {} ({} / {}, {}); preset {}; ", d.id(), d.platform_name,
-                       d.device_name, d.device_version, effective_preset(choice));
+                       d.device_name, d.device_version, effective_preset(choice, devices));
     if (choice.map == "opencl") {
-      out += knobs_for(KernelKind::kFusion, config).to_string() + "; ";
-      out += (choice.combined ? knobs_for(KernelKind::kCombined, config)
-                              : knobs_for(KernelKind::kRaycast, config))
+      out += knobs_for(KernelKind::kFusion, config, devices).to_string() + "; ";
+      out += (choice.combined ? knobs_for(KernelKind::kCombined, config, devices)
+                              : knobs_for(KernelKind::kRaycast, config, devices))
                  .to_string() +
              "; ";
     }
-    if (choice.icp == "opencl") out += knobs_for(KernelKind::kIcp, config).to_string();
+    if (choice.icp == "opencl") out += knobs_for(KernelKind::kIcp, config, devices).to_string();
   }
 #endif
   return out;

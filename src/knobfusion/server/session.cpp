@@ -59,9 +59,9 @@ std::optional<std::string> Session::acquire_producer(const PinholeIntrinsics& K,
                        K_.to_string());
   if (!pipeline_) {
     try {
-      pipeline_ = std::make_unique<Pipeline>(options_.config, K,
-                                             make_map_backend(options_.config, K.width, K.height),
-                                             make_icp_backend(options_.config, K.width, K.height));
+      pipeline_ = std::make_unique<Pipeline>(
+          options_.config, K, make_map_backend(options_.config, devices_, K.width, K.height),
+          make_icp_backend(options_.config, devices_, K.width, K.height));
     } catch (const std::exception& e) {
       return fmt::format("cannot start the map: {}", e.what());
     }
@@ -218,7 +218,7 @@ std::string Session::finish(const nlohmann::json& server_stats) {
     return options_.out_dir;
   }
   const StreamedSequence sequence(K_, summary_.frames);
-  RunDescription what{"stream", describe_backends(options_.config)};
+  RunDescription what{"stream", describe_backends(options_.config, devices_)};
   nlohmann::json report = make_run_report(what, sequence, *pipeline_, summary_);
   report["server"] = server;
   write_run_outputs(options_.out_dir, *pipeline_, nullptr, report, &summary_, options_.outputs);

@@ -89,6 +89,7 @@ class Session {
   nlohmann::json viewer_status(const ProcessedFrame& done, const std::string& status);
 
   SessionOptions options_;
+  DeviceRegistry devices_;  // the OpenCL devices of the session's backends
   ViewerHub& hub_;
   BoundedQueue<QueuedFrame> queue_;
   std::unique_ptr<Pipeline> pipeline_;  // built by the first producer

@@ -17,8 +17,9 @@ inline std::unique_ptr<Pipeline> make_cpu_pipeline(const PipelineConfig& config,
                                                    const PinholeIntrinsics& K) {
   PipelineConfig cpu = config;
   cpu.backend = BackendConfig{};
-  return std::make_unique<Pipeline>(cpu, K, make_map_backend(cpu, K.width, K.height),
-                                    make_icp_backend(cpu, K.width, K.height));
+  DeviceRegistry none;  // the CPU backends open no device
+  return std::make_unique<Pipeline>(cpu, K, make_map_backend(cpu, none, K.width, K.height),
+                                    make_icp_backend(cpu, none, K.width, K.height));
 }
 
 inline RunSummary run_quietly(Pipeline& pipeline, const Sequence& sequence,
