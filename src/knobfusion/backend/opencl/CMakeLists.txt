@@ -6,6 +6,10 @@ file(GLOB kf_opencl_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp 
 add_library(kf_backend_opencl STATIC ${kf_opencl_sources})
 kf_embed_files(kf_backend_opencl FUNCTION embedded_sources ROOT ${PROJECT_SOURCE_DIR}/src FILES ${kf_cl_kernels}
                ${kf_shared_headers})
+# The knob spaces, one declarative file per kernel (knobs/spaces/*.json), embedded likewise.
+file(GLOB kf_knob_spaces CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/knobs/spaces/*.json)
+kf_embed_files(kf_backend_opencl FUNCTION embedded_knob_spaces ROOT ${PROJECT_SOURCE_DIR}/src
+               FILES ${kf_knob_spaces})
 target_include_directories(kf_backend_opencl PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(kf_backend_opencl PUBLIC kf_backend kf_tracking OpenCL::OpenCL nlohmann_json::nlohmann_json fmt::fmt)
 kf_set_compiler_options(kf_backend_opencl)
