@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <map>
 #include <mutex>
 #include <vector>
@@ -74,16 +73,14 @@ std::vector<AlgorithmKnob> algorithm_knobs(KernelKind kind, const PipelineConfig
   return {};
 }
 
-// Whether "knob=value,..." names `knob`.
-bool names_knob(const std::string& text, const std::string& knob) {
-  std::size_t at = 0;
-  while (at <= text.size()) {
-    const std::size_t end = std::min(text.find(',', at), text.size());
-    const std::string item = text.substr(at, end - at);
-    if (item.substr(0, item.find('=')) == knob) return true;
-    at = end + 1;
-  }
-  return false;
+// Whether the knob set text (`--knobs-*`: names, paper names or CSV columns, an optional kernel
+// prefix, or @file.json) sets `knob`: parsed onto two bases that differ in it, it agrees.
+bool text_sets_knob(const KnobSet& base, const std::string& text, const KnobDef& knob) {
+  if (text.empty() || knob.values.size() < 2) return false;
+  KnobSet other = base;
+  other.set(knob.name, base.get(knob.name) == knob.values[0] ? knob.values[1] : knob.values[0]);
+  return KnobSet::parse_onto(base, text).get(knob.name) ==
+         KnobSet::parse_onto(other, text).get(knob.name);
 }
 
 KnobSet knobs_for(KernelKind kind, const PipelineConfig& config, DeviceRegistry& devices) {
@@ -97,8 +94,10 @@ KnobSet knobs_for(KernelKind kind, const PipelineConfig& config, DeviceRegistry&
   KnobSet set = p.get(kind);
   if (!text.empty()) set = KnobSet::parse_onto(set, text);
   for (const AlgorithmKnob& a : algorithm_knobs(kind, config)) {
-    const bool from_text = names_knob(text, a.knob);
-    if ((from_text || names_knob(p.text(kind), a.knob)) && set.get(a.knob) != a.value)
+    const KnobDef& def = *knob_space(kind).find(a.knob);
+    const bool from_text = text_sets_knob(p.get(kind), text, def);
+    if ((from_text || text_sets_knob(KnobSet(kind), p.text(kind), def)) &&
+        set.get(a.knob) != a.value)
       throw Error(fmt::format(
           "{} sets {} {}={}, but the settings have {} = {}; the algorithm follows the settings: "
           "change the setting (its flag or --config) or the knob",
