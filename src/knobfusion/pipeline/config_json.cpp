@@ -64,17 +64,15 @@ void apply_json(PipelineConfig& config, const nlohmann::json& j, const std::stri
   check_keys(j, current, "", source);
   nlohmann::json merged = current;
   merged.merge_patch(j);
+  // Every refusal names the file: JSON type errors, values our parsers refuse (a robust
+  // kernel's name), settings out of range.
   try {
     config = merged.get<PipelineConfig>();
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(fmt::format("{}: {}", source, e.what()));
-  } catch (const Error& e) {  // a value our own parsers refuse (e.g. a robust kernel's name)
-    throw Error(fmt::format("{}: {}", source, e.what()));
-  }
-  config.map.validate();
-  try {
+    config.map.validate();
     validate(config.icp);
     validate(config.backend);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(fmt::format("{}: {}", source, e.what()));
   } catch (const Error& e) {
     throw Error(fmt::format("{}: {}", source, e.what()));
   }

@@ -99,6 +99,12 @@ KF_FN float kf_tukey_weight(float r, float c) {
   return s * s;
 }
 
+/* Whether kf_icp_point_weight can be below 1 for these params (any of its weights is on). */
+KF_FN int kf_icp_has_point_weights(kf_icp_params params) {
+  return params.robust_kernel != KF_ICP_ROBUST_NONE ||
+         params.depth_weight_far_m > params.depth_weight_near_m || params.noise_ref_depth_m > 0.0f;
+}
+
 /* The weight of a match with residual r at camera depth z (the product of the robust and the
  * depth weight), in [0, 1]. */
 KF_FN float kf_icp_point_weight(kf_icp_params params, float r, float depth_m) {

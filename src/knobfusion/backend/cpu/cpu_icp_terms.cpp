@@ -198,7 +198,7 @@ void RowTermsLanes(const IcpTermInputs& in, int y, IcpRowTerms& out) {
                hn::Sub(hn::Mul(p_C.v[2], n_Cx), hn::Mul(p_C.v[0], n_Cz)),
                hn::Sub(hn::Mul(p_C.v[0], n_Cy), hn::Mul(p_C.v[1], n_Cx))};
     VF r = dot3(n_W, diff);
-    if (icp_has_point_weights(params)) {
+    if (kf_icp_has_point_weights(params)) {
       // kf_icp_point_term's weight: a match of weight <= 0 is dropped (a NaN weight is kept,
       // unscaled), one below 1 scales J and r by its square root.
       const VF w_point = point_weight(params, r, p_C.v[2]);

@@ -26,12 +26,6 @@ struct IcpRowTerms {
   void reserve(int width);  // room for a row of `width` pixels and the padding
 };
 
-// Whether kf_icp_point_weight can be below 1 (else the lane code skips it).
-inline bool icp_has_point_weights(const kf_icp_params& params) {
-  return params.robust_kernel != KF_ICP_ROBUST_NONE ||
-         params.depth_weight_far_m > params.depth_weight_near_m || params.noise_ref_depth_m > 0.f;
-}
-
 // What every row of a level shares, as the lane code reads it: the level's images, the poses
 // and intrinsics as shared/ structs, per-column rays.
 struct IcpTermInputs {

@@ -17,10 +17,10 @@ KnobPreset make(const char* name, const char* description, const char* fusion, c
   p.raycast = KnobSet::parse(KernelKind::kRaycast, raycast);
   p.combined = KnobSet::parse(KernelKind::kCombined, combined);
   p.icp = KnobSet::parse(KernelKind::kIcp, icp);
-  p.texts[0] = fusion;
-  p.texts[1] = raycast;
-  p.texts[2] = combined;
-  p.texts[3] = icp;
+  p.texts = {{KernelKind::kFusion, fusion},
+             {KernelKind::kRaycast, raycast},
+             {KernelKind::kCombined, combined},
+             {KernelKind::kIcp, icp}};
   for (KernelKind k : all_kernel_kinds()) validate_knob_set(p.get(k));
   return p;
 }
@@ -92,17 +92,7 @@ const KnobSet& KnobPreset::get(KernelKind kind) const {
 }
 
 const std::string& KnobPreset::text(KernelKind kind) const {
-  switch (kind) {
-    case KernelKind::kFusion:
-      return texts[0];
-    case KernelKind::kRaycast:
-      return texts[1];
-    case KernelKind::kCombined:
-      return texts[2];
-    case KernelKind::kIcp:
-      return texts[3];
-  }
-  return texts[0];
+  return texts.at(kind);
 }
 
 const std::vector<KnobPreset>& knob_presets() {

@@ -1,5 +1,6 @@
 #pragma once
 // Named knob presets: one knob set per kernel, for a kind of device or from the paper.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,7 @@ struct KnobPreset {
   // The knobs the preset names for a kernel ("knob=value,..."; the others are at their
   // defaults).
   const std::string& text(KernelKind kind) const;
-  std::string texts[4];  // by KernelKind's order: fusion, raycast, combined, icp
+  std::map<KernelKind, std::string> texts;
 };
 
 const std::vector<KnobPreset>& knob_presets();
