@@ -3,13 +3,16 @@
 // offline compilers such as Intel's aoc.
 #include <fmt/format.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "commands.hpp"
 #include "knobfusion/core/error.hpp"
 
 #ifdef KF_HAVE_OPENCL
 #include "knobfusion/backend/opencl/cl_device.hpp"
+#include "knobfusion/backend/opencl/knobs/knob_space_export.hpp"
 #include "knobfusion/backend/opencl/knobs/presets.hpp"
 #include "knobfusion/backend/opencl/program_cache.hpp"
 #endif
@@ -17,45 +20,6 @@
 namespace kf::cli {
 
 #ifdef KF_HAVE_OPENCL
-namespace {
-
-nlohmann::json space_json(KernelKind kind) {
-  const KnobSpace& space = knob_space(kind);
-  nlohmann::json j;
-  j["kernel"] = kernel_kind_name(kind);
-  for (const KnobDef& k : space.knobs)
-    j["knobs"].push_back({{"name", k.name},
-                          {"paper_name", k.paper_name},
-                          {"csv_column", k.csv_column},
-                          {"values", k.values},
-                          {"labels", k.labels},
-                          {"default", k.default_value},
-                          {"fpga_only", k.fpga_only},
-                          {"help", k.help}});
-  for (const KnobRule& r : space.rules) j["rules"].push_back({{"id", r.id}, {"text", r.text}});
-  j["combinations"] = space.product_size();
-  j["valid"] = enumerate_knob_sets(kind, true).size();
-  return j;
-}
-
-void print_space(KernelKind kind) {
-  const KnobSpace& space = knob_space(kind);
-  fmt::print("{} ({} combinations, {} valid)\n", kernel_kind_name(kind), space.product_size(),
-             enumerate_knob_sets(kind, true).size());
-  for (const KnobDef& k : space.knobs) {
-    std::string values;
-    for (std::size_t i = 0; i < k.values.size(); ++i)
-      values += fmt::format("{}{}{}", i ? " " : "", k.values[i],
-                            i < k.labels.size() ? "=" + k.labels[i] : std::string());
-    fmt::print("  {:<22} [{}] default {}{}  {}{}\n", k.name, values, k.default_value,
-               k.paper_name.empty() ? "" : " (paper: " + k.paper_name + ")", k.help,
-               k.fpga_only ? " [FPGA only]" : "");
-  }
-  for (const KnobRule& r : space.rules) fmt::print("  rule {}: {}\n", r.id, r.text);
-}
-
-}  // namespace
-
 void add_knobs_command(CLI::App& app) {
   CLI::App* knobs =
       app.add_subcommand("knobs", "The OpenCL kernels' knob spaces, presets and designs");
@@ -63,20 +27,40 @@ void add_knobs_command(CLI::App& app) {
 
   auto kernel = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
+  auto markdown = std::make_shared<bool>(false);
+  auto into = std::make_shared<std::string>();
   CLI::App* list = knobs->add_subcommand(
       "list", "Print the knobs, their values and the validity rules of a kernel (or all)");
   list->add_option("kernel", *kernel, "fusion, raycast, combined or icp (default: all)");
-  list->add_flag("--json", *json, "the space as JSON (the DSE's space files start from this)");
-  list->callback([kernel, json] {
+  list->add_flag("--json", *json, "the space as JSON (what the Python DSE reads)");
+  list->add_flag("--markdown", *markdown, "the tables of docs/knobs.md");
+  list->add_option("--into", *into,
+                   "with --markdown: replace the generated tables of this file (docs/knobs.md)");
+  list->callback([kernel, json, markdown, into] {
+    if (!into->empty()) {
+      if (!*markdown || !kernel->empty())
+        throw Error("--into writes every kernel's --markdown tables; give no kernel");
+      std::ifstream in(*into);
+      if (!in) throw InputError(*into, "cannot open");
+      std::stringstream doc;
+      doc << in.rdbuf();
+      const std::string updated = with_generated_knob_tables(doc.str(), *into);
+      std::ofstream out(*into);
+      if (!(out << updated)) throw InputError(*into, "cannot write");
+      fmt::print("updated the knob tables of {}\n", *into);
+      return;
+    }
     std::vector<KernelKind> kinds =
         kernel->empty() ? all_kernel_kinds() : std::vector{parse_kernel_kind(*kernel)};
     if (*json) {
       nlohmann::json out = nlohmann::json::array();
-      for (KernelKind k : kinds) out.push_back(space_json(k));
+      for (KernelKind k : kinds) out.push_back(knob_space_json(k));
       fmt::print("{}\n", out.dump(2));
       return;
     }
-    for (KernelKind k : kinds) print_space(k);
+    for (std::size_t i = 0; i < kinds.size(); ++i)
+      fmt::print("{}{}", *markdown && i ? "\n" : "",
+                 *markdown ? knob_space_markdown(kinds[i]) : knob_space_text(kinds[i]));
   });
 
   CLI::App* presets =

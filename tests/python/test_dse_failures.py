@@ -1,6 +1,6 @@
 """Designs that break a rule, do not run or time out become rows with their status and the
 binary's message; the driver carries on and exits 0. Our rows load into the analysis."""
-import json
+import sys
 
 from dse_util import SPACES, TINY_INPUT, run_dse, sql
 from knobfusion_py import results_schema as rs
@@ -17,12 +17,32 @@ def rows(db):
     return {r[0]: r[1:] for r in sql(db, "SELECT design, status, error, fit FROM results")}
 
 
+def binary_without_rule(tmp_path, kf_binary, rule_id):
+    """A wrapper of the binary whose exported knob spaces lack one rule, as an older binary's
+    would: the Python side then lets a breaker through, and the real binary must refuse it."""
+    wrapper = tmp_path / "knobfusion_without_rule"
+    wrapper.write_text(f"""#!{sys.executable}
+import json, subprocess, sys
+args = sys.argv[1:]
+done = subprocess.run([{str(kf_binary)!r}, *args], capture_output=True, text=True)
+out = done.stdout
+if args[:2] == ["knobs", "list"] and "--json" in args and done.returncode == 0:
+    spaces = json.loads(out)
+    for s in spaces:
+        s["rules"] = [r for r in s["rules"] if r["id"] != {rule_id!r}]
+    out = json.dumps(spaces)
+sys.stdout.write(out)
+sys.stderr.write(done.stderr)
+sys.exit(done.returncode)
+""")
+    wrapper.chmod(0o755)
+    return wrapper
+
+
 def test_a_design_the_binary_rejects_is_recorded_invalid(tmp_path, kf_binary):
-    doc = json.loads((SPACES / "depth_fusion_cpu.json").read_text())
-    doc["rules"] = [r for r in doc["rules"] if r["id"] != "F1"]  # let an F1 breaker through
-    space_file = tmp_path / "fusion_without_f1.json"
-    space_file.write_text(json.dumps(doc))
-    s = load_space(space_file)
+    space_file = SPACES / "depth_fusion_cpu.json"
+    wrapper = binary_without_rule(tmp_path, kf_binary, "F1")  # lets an F1 breaker through
+    s = load_space(space_file, str(wrapper))
     names = [k.name for k in s.knobs]
     fine = next(tuple(int(v) for v in d) for d in s.valid_values
                 if d[names.index("xyz_loop")] == 1 and d[names.index("entryid_loop")] == 2)
@@ -32,7 +52,7 @@ def test_a_design_the_binary_rejects_is_recorded_invalid(tmp_path, kf_binary):
     listing.write_text(f"{s.canonical(breaker)}\n{s.canonical(fine)}\n")
     db = tmp_path / "dse.sqlite"
     r = run_dse("run", "--db", db, "--study", "f", "--space", space_file, "--method", "list",
-                "--designs", listing, "--binary", kf_binary, "--input", TINY_INPUT,
+                "--designs", listing, "--binary", wrapper, "--input", TINY_INPUT,
                 "--frames", 3, "--no-progress", "--warm-cache")
     assert r.returncode == 0, r.stderr
     got = rows(db)

@@ -71,17 +71,23 @@ def test_canonical_strings_round_trip_and_hash_like_the_binary():
 
 
 def test_bad_space_files_name_the_field(tmp_path):
-    good = json.loads((SPACES / "raycasting_cpu.json").read_text())
+    good = json.loads((SPACES / "icp_paper.json").read_text())
     cases = [
         (lambda d: d.pop("kernel"), "missing field 'kernel'"),
         (lambda d: d.update(kernel="warp"), "kernel 'warp' is not one of"),
-        (lambda d: d["knobs"][0].update(values=[]), "values must be distinct, non-empty"),
-        (lambda d: d.update(rules=[{"id": "X", "when": {"nope": [1]}, "require": {
-            "refine": [1]}}]), "rules[0] (X): unknown knobs ['nope']"),
-        (lambda d: d.update(rules=[{"id": "Y", "when": {"minmax": ["sideways"]}, "require": {
-            "refine": [1]}}]), "'sideways' is not one of none, end, both"),
-        (lambda d: d.update(rules=[{"id": "Z", "when": {"refine": [1]}}]),
-         "'require' must map knobs to value lists"),
+        (lambda d: d.update(knobs=[]), "'knobs' is the kernel space file's"),
+        (lambda d: d.update(rules=[]), "'rules' is the kernel space file's"),
+        (lambda d: d["values"].update(warp=[1]), "values: ['warp'] are not knobs of the icp"),
+        (lambda d: d["values"].update(wg_size=[]), "wg_size needs a non-empty list of values"),
+        (lambda d: d["values"].update(wg_size=[100]), "knob wg_size: 100 is not one of"),
+        (lambda d: d["paper_knobs"][0].update(values=[]), "values must be distinct, non-empty"),
+        (lambda d: d["paper_knobs"].append({"name": "use_wi", "values": [0]}),
+         "knob names must be unique"),
+        (lambda d: d["paper_rules"][0].update(when={"nope": [1]}),
+         "paper_rules[0] (P1): unknown knobs ['nope']"),
+        (lambda d: d["paper_rules"][0].update(when={"nabla_sumtype": ["sideways"]}),
+         "'sideways' is not one of loop, unrolled, shift"),
+        (lambda d: d["paper_rules"][0].pop("require"), "'require' must map knobs to value lists"),
     ]
     for i, (edit, message) in enumerate(cases):
         doc = json.loads(json.dumps(good))
@@ -94,6 +100,37 @@ def test_bad_space_files_name_the_field(tmp_path):
     (tmp_path / "junk.json").write_text("{")
     with pytest.raises(SpaceError, match="cannot read the space file"):
         load_space(tmp_path / "junk.json")
+    with pytest.raises(SpaceError, match="cannot run /no/such/knobfusion knobs list icp"):
+        load_space(SPACES / "icp_paper.json", "/no/such/knobfusion")
+
+
+def test_a_study_space_is_the_binarys_kernel_space_restricted(kf_binary):
+    """Knobs, their order, metadata and rules come from the kernel's space file through the
+    binary; the study file only narrows value lists and adds the paper's columns and rules."""
+    import subprocess
+    for name, kernel in (("depth_fusion_cpu", "fusion"), ("combined_paper", "combined"),
+                         ("icp_paper", "icp")):
+        exported = json.loads(subprocess.run([kf_binary, "knobs", "list", kernel, "--json"],
+                                             capture_output=True, text=True,
+                                             check=True).stdout)[0]
+        s = space(name)
+        ours = [k for k in s.knobs if k.binary]
+        assert [k.name for k in ours] == [k["name"] for k in exported["knobs"]]
+        for k, e in zip(ours, exported["knobs"]):
+            assert set(k.values) <= set(e["values"]) and k.help == e["help"], k.name
+            assert (k.paper_name, k.csv_column) == (e["paper_name"], e["csv_column"])
+        assert {r.id for r in s.rules if r.source == "ours"} == {r["id"] for r in
+                                                                 exported["rules"]}
+    combined = space("combined_cpu")
+    assert combined.knob("voxel_cache").column == "knob_voxel_cache"  # Fusion's, renamed
+    assert {"F1", "F5", "C3"} <= {r.id for r in combined.rules}
+    assert "F4" not in {r.id for r in combined.rules}  # replaced by C3
+
+
+def test_a_rule_clause_marked_never_forbids_what_it_applies_to():
+    from knobfusion_py.dse.space import Rule
+    rule = Rule(id="X", text="", when={"a": (1,)}, require={}, never=True)
+    assert rule.holds({"a": np.array([0, 1, 1])}).tolist() == [True, False, False]
 
 
 def test_plans_are_valid_unique_and_deterministic():

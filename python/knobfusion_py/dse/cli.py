@@ -22,15 +22,11 @@ from pathlib import Path
 from . import sampling, study as optuna_study
 from .evaluate import Benchmark, BinaryEvaluator
 from .export import export_csv, export_sqlite
+from .kernel_spaces import default_binary
 from .space import SpaceError, load_space
 from .store import open_store
 
-REPO = Path(__file__).resolve().parents[3]
 METHODS = sampling.METHODS + ("list",) + optuna_study.SAMPLERS
-
-
-def default_binary() -> str:
-    return os.environ.get("KF_BINARY", str(REPO / "build" / "knobfusion"))
 
 
 def shared_data_dir(binary: str) -> Path:
@@ -98,7 +94,7 @@ def _add_run(sub):
 def _run(args) -> int:
     from .worker import Worker, WorkerConfig
 
-    spaces = [load_space(p) for p in args.space]
+    spaces = [load_space(p, args.binary) for p in args.space]
     designs = []
     if args.method == "list":
         if args.designs is None:
@@ -142,7 +138,7 @@ def _spaces(args) -> int:
 
     bad = 0
     for path in args.files:
-        s = load_space(path)
+        s = load_space(path, args.binary)
         n_valid = len(s.valid_values)
         want = s.expected
         note = "" if want.get("valid", n_valid) == n_valid else f" (file expects {want['valid']})"
@@ -169,6 +165,7 @@ def main(argv=None) -> int:
     pl.add_argument("--method", choices=sampling.METHODS, default="lhs")
     pl.add_argument("-n", type=int, default=None)
     pl.add_argument("--seed", type=int, default=1)
+    pl.add_argument("--binary", default=default_binary())
     ex = sub.add_parser("export", help="write a store's results as CSV / SQLite")
     ex.add_argument("--db", required=True)
     ex.add_argument("--study", default=None, help="only this study (default all)")
@@ -191,7 +188,7 @@ def main(argv=None) -> int:
         if args.command == "spaces":
             return _spaces(args)
         if args.command == "plan":
-            spaces = [load_space(f) for f in args.space]
+            spaces = [load_space(f, args.binary) for f in args.space]
             plans = [[(s, d) for d in sampling.plan(s, args.method, args.n, args.seed)]
                      for s in spaces]
             for s, d in sampling.interleave(plans):

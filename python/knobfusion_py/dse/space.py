@@ -1,19 +1,21 @@
-"""Design spaces as files (dse/spaces/*.json): a kernel's knobs with their value lists, the
-rules that make a combination invalid, and what the space is for (its target).
+"""Design spaces of studies (dse/spaces/*.json): a kernel's knob space (from the binary, which
+reads the kernel's knob space file) restricted to a study's value lists, plus what the paper's
+space adds, and what the study is for (its target).
 
 A rule reads "when every knob in `when` takes one of the listed values, every knob in
-`require` must take one of its listed values" (values or their labels). That is enough for
-every rule of docs/knobs.md and of the binary (a rule is a set of forbidden partial
-assignments), stays readable, and evaluates over a whole enumeration at once with numpy.
+`require` must take one of its listed values"; a kernel rule is several such clauses. That is
+enough for every rule of docs/knobs.md and of the binary (a rule is a set of forbidden partial
+assignments), and evaluates over a whole enumeration at once with numpy.
 
-A knob with one value is held fixed (FPGA-only knobs on a CPU, say). A knob with
-"binary": false exists only in the paper's space (e.g. its ICP PipeDepth) and is not passed to
+A knob with one value is held fixed (FPGA-only knobs on a CPU, say). A paper knob
+(binary = False) exists only in the paper's space (e.g. its ICP PipeDepth) and is not passed to
 the binary. The design's canonical string is what `knobfusion knobs validate` prints,
-"kernel:knob=label,..." over the binary knobs in file order (the binary's order), and its hash
-is the binary's FNV-1a 64 of that string; paper-only knobs are appended after a ';'.
+"kernel:knob=label,..." over the binary knobs in the binary's order, and its hash is the
+binary's FNV-1a 64 of that string; paper-only knobs are appended after a ';'.
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -22,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import results_schema as rs
+from .kernel_spaces import KernelSpaceError, kernel_space
 
 # The binary's kernel names (knobfusion knobs list) per results_schema kernel.
 BINARY_KERNEL = {"depth_fusion": "fusion", "raycasting": "raycast", "combined": "combined",
@@ -74,17 +77,15 @@ class Rule:
     when: dict[str, tuple[int, ...]]
     require: dict[str, tuple[int, ...]]
     source: str = "ours"  # "ours": a rule of the binary; "paper": an extra one of its space
-    holds_trivially: str = ""  # why the space's value lists cannot break it (then not evaluated)
+    never: bool = False  # a require no design meets (a parent's, on a knob the child fixed)
 
     def holds(self, columns: dict[str, np.ndarray]) -> np.ndarray:
         """Per design (rows of the value columns), whether the rule holds."""
         n = len(next(iter(columns.values())))
-        if self.holds_trivially:
-            return np.ones(n, dtype=bool)
         applies = np.ones(n, dtype=bool)
         for name, vals in self.when.items():
             applies &= np.isin(columns[name], vals)
-        met = np.ones(n, dtype=bool)
+        met = np.full(n, not self.never)
         for name, vals in self.require.items():
             met &= np.isin(columns[name], vals)
         return ~applies | met
@@ -202,37 +203,25 @@ def _values_of(knob: Knob, given, path, where: str) -> tuple[int, ...]:
         raise SpaceError(path, f"{where}: {e}") from None
 
 
-def load_space(path) -> DesignSpace:
-    path = Path(path)
+def _knob(k: dict, path, where: str, binary: bool) -> Knob:
     try:
-        doc = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as e:
-        raise SpaceError(path, f"cannot read the space file: {e}") from None
-    for key in ("kernel", "target", "knobs"):
-        if key not in doc:
-            raise SpaceError(path, f"missing field '{key}'")
-    if doc["kernel"] not in BINARY_KERNEL:
-        raise SpaceError(path, f"kernel '{doc['kernel']}' is not one of {list(BINARY_KERNEL)}")
-    knobs = []
-    for i, k in enumerate(doc["knobs"]):
-        try:
-            knobs.append(Knob(name=k["name"], values=tuple(int(v) for v in k["values"]),
-                              labels=tuple(k.get("labels", ())),
-                              paper_name=k.get("paper_name", ""),
-                              csv_column=k.get("csv_column", ""), binary=k.get("binary", True),
-                              help=k.get("help", "")))
-        except (KeyError, TypeError, ValueError) as e:
-            raise SpaceError(path, f"knobs[{i}]: needs name and integer values ({e})") from None
-        if not knobs[-1].values or len(set(knobs[-1].values)) != len(knobs[-1].values):
-            raise SpaceError(path, f"knobs[{i}] ({k['name']}): values must be distinct, non-empty")
-    by_name = {k.name: k for k in knobs}
-    if len(by_name) != len(knobs):
-        raise SpaceError(path, "knob names must be unique")
+        knob = Knob(name=k["name"], values=tuple(int(v) for v in k["values"]),
+                    labels=tuple(k.get("labels", ())), paper_name=k.get("paper_name", ""),
+                    csv_column=k.get("csv_column", ""), binary=binary, help=k.get("help", ""))
+    except (KeyError, TypeError, ValueError) as e:
+        raise SpaceError(path, f"{where}: needs name and integer values ({e})") from None
+    if not knob.values or len(set(knob.values)) != len(knob.values):
+        raise SpaceError(path, f"{where} ({knob.name}): values must be distinct, non-empty")
+    return knob
+
+
+def _study_rules(specs, by_name: dict[str, Knob], path, field: str) -> list[Rule]:
+    """The study file's own rules (the paper's extra restrictions): "when"/"require" maps."""
     rules = []
-    for i, r in enumerate(doc.get("rules", [])):
-        where = f"rules[{i}] ({r.get('id', '?')})"
-        parts = {"when": {}, "require": {}}
-        for part in () if r.get("holds_trivially") else ("when", "require"):
+    for i, r in enumerate(specs):
+        where = f"{field}[{i}] ({r.get('id', '?')})"
+        parts = {}
+        for part in ("when", "require"):
             spec = r.get(part)
             if not isinstance(spec, dict) or not spec:
                 raise SpaceError(path, f"{where}: '{part}' must map knobs to value lists")
@@ -240,10 +229,79 @@ def load_space(path) -> DesignSpace:
             if unknown:
                 raise SpaceError(path, f"{where}: unknown knobs {unknown}")
             parts[part] = {n: _values_of(by_name[n], v, path, where) for n, v in spec.items()}
-        rules.append(Rule(id=str(r.get("id", f"R{i + 1}")), text=r.get("text", ""),
-                          when=parts["when"], require=parts["require"],
-                          source=r.get("source", "ours"),
-                          holds_trivially=str(r.get("holds_trivially", ""))))
+        rules.append(Rule(id=str(r.get("id", f"P{i + 1}")), text=r.get("text", ""),
+                          when=parts["when"], require=parts["require"], source="paper"))
+    return rules
+
+
+def _kernel_rules(kernel_space: dict) -> list[Rule]:
+    """The binary's rules, one Rule per clause of a rule's all_of (a rule holds when all do)."""
+    return [Rule(id=r["id"], text=r["text"],
+                 when={n: tuple(v) for n, v in c["when"].items()},
+                 require={n: tuple(v) for n, v in c["require"].items()}, never=c["never"])
+            for r in kernel_space.get("rules", []) for c in r["all_of"]]
+
+
+def _kernel_knobs(doc: dict, kernel_space: dict, path) -> list[Knob]:
+    """The kernel's knobs in the binary's order, each restricted to the study's value list."""
+    knobs = [_knob(k, path, f"the binary's knob {k.get('name')}", True)
+             for k in kernel_space["knobs"]]
+    subsets = doc.get("values", {})
+    if not isinstance(subsets, dict):
+        raise SpaceError(path, "'values' must map knob names to value lists")
+    names = {k.name for k in knobs}
+    unknown = sorted(set(subsets) - names)
+    if unknown:
+        raise SpaceError(path, f"values: {unknown} are not knobs of the {kernel_space['kernel']} "
+                               f"kernel (its knobs: {', '.join(k.name for k in knobs)})")
+    return [_restricted(k, _values_of(k, subsets[k.name], path, "values"))
+            if k.name in subsets else k for k in knobs]
+
+
+def _restricted(knob: Knob, values: tuple[int, ...]) -> Knob:
+    labels = tuple(knob.labels[knob.values.index(v)] for v in values) if knob.labels else ()
+    return dataclasses.replace(knob, values=values, labels=labels)
+
+
+def load_space(path, binary: str | None = None) -> DesignSpace:
+    """A study's space file. For a kernel, its knobs and rules are the binary's
+    (`knobfusion knobs list <kernel> --json`, from the knob space files); the study file adds a
+    value subset per knob ("values"), the paper's CSV columns that are not knobs of ours
+    ("paper_knobs") and the paper's extra restrictions ("paper_rules"). The CPU baselines,
+    which no kernel has, list their own "knobs" (run indices)."""
+    path = Path(path)
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as e:
+        raise SpaceError(path, f"cannot read the space file: {e}") from None
+    for key in ("kernel", "target"):
+        if key not in doc:
+            raise SpaceError(path, f"missing field '{key}'")
+    if doc["kernel"] not in BINARY_KERNEL:
+        raise SpaceError(path, f"kernel '{doc['kernel']}' is not one of {list(BINARY_KERNEL)}")
+    binary_kernel = BINARY_KERNEL[doc["kernel"]]
+    if binary_kernel:
+        for key in ("knobs", "rules"):
+            if key in doc:
+                raise SpaceError(path, f"'{key}' is the kernel space file's (the binary's); a "
+                                       "study file gives 'values', 'paper_knobs', 'paper_rules'")
+        try:
+            exported = kernel_space(binary_kernel, binary)
+        except KernelSpaceError as e:
+            raise SpaceError(path, str(e)) from None
+        knobs = _kernel_knobs(doc, exported, path)
+        knobs += [_knob(k, path, f"paper_knobs[{i}]", False)
+                  for i, k in enumerate(doc.get("paper_knobs", []))]
+        rules = _kernel_rules(exported)
+    else:
+        if "knobs" not in doc:
+            raise SpaceError(path, "missing field 'knobs'")
+        knobs = [_knob(k, path, f"knobs[{i}]", False) for i, k in enumerate(doc["knobs"])]
+        rules = []
+    by_name = {k.name: k for k in knobs}
+    if len(by_name) != len(knobs):
+        raise SpaceError(path, "knob names must be unique")
+    rules += _study_rules(doc.get("paper_rules", []), by_name, path, "paper_rules")
     return DesignSpace(kernel=doc["kernel"], target=doc["target"], knobs=knobs, rules=rules,
                        description=doc.get("description", ""), notes=list(doc.get("notes", [])),
                        expected=dict(doc.get("expected", {})), name=path.stem, path=str(path),

@@ -1,7 +1,8 @@
 /* The Combined kernel (the paper's Algorithm 1 and Section IV-C): Depth Fusion that also
  * keeps, per pixel, the voxel of smallest |sdf| that projects there (shared/combined.h), then
- * resolves those keys to the view's point map. Knobs: those of Depth Fusion (renamed as in the
- * paper's CSV: KF_VOXEL_CACHE, KF_XYZ_FLAT) plus
+ * resolves those keys to the view's point map. Knobs: those of Depth Fusion, inherited by
+ * knobs/spaces/combined.json (voxel_cache and xyz_flat, the paper's CSV names, arrive as
+ * KF_CACHE_VOXELS and KF_XYZ_LOOP_FLAT; branch_pos, compute_units and simd are fixed) plus
  *   KF_SDF_LOCAL  the projection map in local memory (one work-group: entryid_loop = loop)
  *   KF_SDF_RACE   0 atomic minimum of 64-bit keys (race-free), 1 unsynchronised
  *                 compare-and-store as in the paper, where parallel voxels may race
@@ -10,12 +11,6 @@
 #pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
 #pragma OPENCL EXTENSION cl_khr_int64_extended_atomics : enable
 #endif
-
-#define KF_CACHE_VOXELS KF_VOXEL_CACHE
-#define KF_XYZ_LOOP_FLAT KF_XYZ_FLAT
-#define KF_BRANCH_POS 1
-#define KF_COMPUTE_UNITS 1
-#define KF_SIMD 1
 
 #include "knobfusion/shared/combined.h"
 

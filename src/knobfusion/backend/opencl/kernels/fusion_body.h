@@ -7,9 +7,6 @@
 
 #include "knobfusion/backend/opencl/kernels/fusion_voxel.h"
 
-#ifndef KF_VOXEL_VECTOR
-#define KF_VOXEL_VECTOR 1
-#endif
 #ifndef KF_VOXEL_VECTOR_EXTRAS
 #define KF_VOXEL_VECTOR_EXTRAS KF_WITH_COLOR
 #endif

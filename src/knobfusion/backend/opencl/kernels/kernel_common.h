@@ -27,18 +27,4 @@
 #define KF_ATTR_SINGLE_WI
 #endif
 
-/* HardcodeSize: the image size as compile-time constants (the host passes KF_WIDTH and
- * KF_HEIGHT); otherwise the intrinsics argument's. */
-#if defined(KF_HARDCODE_SIZE) && KF_HARDCODE_SIZE
-#define KF_IMAGE_SIZE(K)    \
-  do {                      \
-    (K).width = KF_WIDTH;   \
-    (K).height = KF_HEIGHT; \
-  } while (0)
-#else
-#define KF_IMAGE_SIZE(K) \
-  do {                   \
-  } while (0)
-#endif
-
 #endif /* KF_KERNEL_COMMON_H */

@@ -17,11 +17,6 @@ namespace kf {
 
 namespace {
 
-std::string upper(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::toupper(c); });
-  return s;
-}
-
 std::string allowed_values(const KnobDef& def) {
   std::string s;
   for (std::size_t i = 0; i < def.values.size(); ++i) {
@@ -117,9 +112,12 @@ std::string KnobSet::cl_defines(bool intel_fpga) const {
   std::string s;
   // FPGA-only knobs change nothing elsewhere (the kernels read them only under KF_FPGA): left
   // out, sets that differ only in them share one build (ProgramCache keys on these options).
-  for (const KnobDef& def : knob_space(kind_).knobs)
+  const KnobSpace& space = knob_space(kind_);
+  for (const KnobDef& def : space.knobs)
     if (intel_fpga || !def.fpga_only)
-      s += fmt::format("-DKF_{}={} ", upper(def.name), values_.at(def.name));
+      s += fmt::format("-D{}={} ", def.define, values_.at(def.name));
+  for (const FixedKnob& f : space.fixed)
+    if (intel_fpga || !f.fpga_only) s += fmt::format("-D{}={} ", f.define, f.value);
   if (intel_fpga) s += "-DKF_INTEL_FPGA=1 ";
   return s;
 }
