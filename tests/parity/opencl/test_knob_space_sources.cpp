@@ -80,7 +80,7 @@ TEST(KnobSpaceSources, DocsTablesAreGenerated) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string doc = buffer.str();
-  EXPECT_EQ(with_generated_knob_tables(doc, "docs/knobs.md"), doc)
+  EXPECT_TRUE(with_generated_knob_tables(doc, "docs/knobs.md") == doc)
       << "docs/knobs.md's knob tables differ from the space files: run "
          "`knobfusion knobs list --markdown --into docs/knobs.md`";
 }
