@@ -6,6 +6,13 @@ option(KF_NATIVE "Compile everything for the build machine's CPU (-march=native)
 option(KF_WERROR "Treat warnings as errors" ON)
 option(KF_BUILD_TESTS "Build the tests" ON)
 option(KF_BUILD_BENCH "Build the benchmarks" ON)
+option(KF_WITH_PYTHON_MODULE "Build the Python module knobfusion._core (needs nanobind)" OFF)
+if(SKBUILD)  # pip install . (scikit-build-core): the module is what the wheel is for
+  set(KF_WITH_PYTHON_MODULE ON)
+endif()
+if(KF_WITH_PYTHON_MODULE)  # its static libraries end up in a shared object
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -16,7 +23,7 @@ include(cmake/Dependencies.cmake)
 include(cmake/Module.cmake)
 
 # Where tests and benchmarks look for ../shared/data unless KF_DATA_DIR overrides it at run time.
-set(KF_PYTHON "${PROJECT_BINARY_DIR}/venv/bin/python" CACHE FILEPATH "Python with python/requirements.txt installed")
+set(KF_PYTHON "${PROJECT_BINARY_DIR}/venv/bin/python" CACHE FILEPATH "Python with the packages of pyproject.toml installed (scripts/setup_python.sh)")
 set(KF_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared reference data")
 
 # Every module is required: a missing one is a configure error, never a silently smaller build.
@@ -24,6 +31,9 @@ foreach(module core io synth eval map backend tracking pipeline server)
   add_subdirectory(src/knobfusion/${module})
 endforeach()
 add_subdirectory(apps)
+if(KF_WITH_PYTHON_MODULE)
+  add_subdirectory(python)
+endif()
 
 if(KF_BUILD_TESTS OR KF_BUILD_BENCH)
   add_subdirectory(tests/lib)  # helpers the tests and the benchmarks share

@@ -27,7 +27,8 @@ fi
 # Python tools (evaluation cross-checks, DSE driver, analysis) in a venv inside the build folder.
 bash scripts/setup_python.sh
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DKF_PYTHON="$PWD/build/venv/bin/python"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DKF_PYTHON="$PWD/build/venv/bin/python" \
+  -DKF_WITH_PYTHON_MODULE=ON
 cmake --build build -j"$(nproc)"
 
 ./build/knobfusion run --out out/default

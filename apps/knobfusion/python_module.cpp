@@ -27,7 +27,7 @@ void exec_python_module(const std::string& command, const std::string& module,
     throw Error(fmt::format(
         "{}: Python interpreter '{}' is missing or not executable ({}); create the venv "
         "with `bash scripts/setup_python.sh` or point KF_PYTHON at a Python with "
-        "python/requirements.txt installed",
+        "the packages of pyproject.toml installed",
         command, python, std::strerror(errno)));
   }
   // Our package first, then whatever the caller had on PYTHONPATH.

@@ -1,5 +1,5 @@
 #pragma once
-// Subcommands whose work lives in python/knobfusion_py (analyze, dse) run it through this:
+// Subcommands whose work lives in python/knobfusion (analyze, dse) run it through this:
 // the process is replaced by the build's venv Python running `python -m MODULE ARGS...`, so
 // every argument and the exit status pass through unchanged.
 #include <string>

@@ -209,9 +209,7 @@ PipelineConfig SettingFlags::resolve() const {
   if (!config_file.empty()) apply_json_file(config, config_file);
   for (const Binding& b : bindings_)
     if (b.option->count() > 0) b.apply(config);
-  config.map.validate();
-  validate(config.icp);
-  validate(config.backend);
+  validate(config);
   return config;
 }
 

@@ -14,7 +14,7 @@ TINY_INPUT = "synthetic:frames=5,width=160,height=120,noise=none"
 
 
 def dse_command(*args) -> list[str]:
-    return [sys.executable, "-m", "knobfusion_py.dse", *map(str, args)]
+    return [sys.executable, "-m", "knobfusion.dse", *map(str, args)]
 
 
 def start_dse(*args, **kw) -> subprocess.Popen:

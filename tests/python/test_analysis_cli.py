@@ -1,4 +1,4 @@
-"""`python -m knobfusion_py.analyze` and `knobfusion analyze`: reports, errors, exit codes."""
+"""`python -m knobfusion.analysis.analyze` and `knobfusion analyze`: reports, errors, exit codes."""
 import os
 import subprocess
 import sys
@@ -7,11 +7,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from knobfusion_py.results_io import write_results_sqlite
+from knobfusion.analysis.results_io import write_results_sqlite
 
 
 def analyze(*args, env=None):
-    return subprocess.run([sys.executable, "-m", "knobfusion_py.analyze", *map(str, args)],
+    return subprocess.run([sys.executable, "-m", "knobfusion.analysis.analyze", *map(str, args)],
                           capture_output=True, text=True, env=env, timeout=120)
 
 

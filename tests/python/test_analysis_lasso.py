@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from knobfusion_py import lasso
+from knobfusion.analysis import lasso
 
 
 def planted_space(noise=0.0, seed=0):
@@ -88,7 +88,7 @@ def test_term_names_use_the_paper_display_names():
 
 
 def test_models_of_the_seed_data_use_only_usable_rows(shared_data):
-    from knobfusion_py.results_io import read_results_csv
+    from knobfusion.analysis.results_io import read_results_csv
     path = shared_data / "seed_dse" / "de1" / "16.1" / "fr1_room_100" / "icp_fpga.csv"
     table = read_results_csv(path)
     table.loc[:9, "status"] = "run_failed"

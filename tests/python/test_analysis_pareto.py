@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from knobfusion_py import pareto
+from knobfusion.analysis import pareto
 
 # Minimise both. F is dominated by C; the rest trade off. With additive epsilon 1 the boxes
 # are A, B -> (0, 3); D, C -> (1, 1); F -> (2, 2) (dominated by box (1, 1)); E -> (3, 0).

@@ -5,9 +5,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from knobfusion_py import objectives
-from knobfusion_py import results_schema as rs
-from knobfusion_py.results_io import (ResultsError, load_results, read_results_csv,
+from knobfusion.analysis import objectives
+from knobfusion.analysis import results_schema as rs
+from knobfusion.analysis.results_io import (ResultsError, load_results, read_results_csv,
                                       read_results_sqlite, write_results_csv,
                                       write_results_sqlite)
 

@@ -7,9 +7,9 @@ two-level knob as one term: 5, 3, 4, 4.
 """
 import pytest
 
-from knobfusion_py import lasso
-from knobfusion_py.paper_table3 import (PAPER_TABLE3, compare, equivalent_key, term_key)
-from knobfusion_py.results_io import load_results
+from knobfusion.analysis import lasso
+from knobfusion.analysis.paper_table3 import (PAPER_TABLE3, compare, equivalent_key, term_key)
+from knobfusion.analysis.results_io import load_results
 
 MEASURED = {"depth_fusion": (4, 5), "raycasting": (3, 3), "icp": (4, 4), "combined": (3, 4)}
 

@@ -1,7 +1,7 @@
 """`knobfusion dse compare`: best and worst design per kernel against the CPU backend."""
 import pandas as pd
-from knobfusion_py.dse.compare import comparison_rows, cpu_stage_ms, main
-from knobfusion_py.results_io import write_results_csv
+from knobfusion.dse.compare import comparison_rows, cpu_stage_ms, main
+from knobfusion.analysis.results_io import write_results_csv
 
 
 def table():

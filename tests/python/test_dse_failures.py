@@ -3,11 +3,11 @@ binary's message; the driver carries on and exits 0. Our rows load into the anal
 import sys
 
 from dse_util import SPACES, TINY_INPUT, run_dse, sql
-from knobfusion_py import results_schema as rs
-from knobfusion_py.analyze import main as analyze_main
-from knobfusion_py.dse.evaluate import classify_failure, row_from_report
-from knobfusion_py.dse.space import load_space
-from knobfusion_py.results_io import load_results
+from knobfusion.analysis import results_schema as rs
+from knobfusion.analysis.analyze import main as analyze_main
+from knobfusion.dse.evaluate import classify_failure, row_from_report
+from knobfusion.dse.space import load_space
+from knobfusion.analysis.results_io import load_results
 
 RAYCAST = "raycast:interpolate=1,refine=0,index_cache=1,hash_clcache=0,voxel_clcache=0," \
           "hardcode_size=0,use_wi=1,minmax=both,ray_vector=1"

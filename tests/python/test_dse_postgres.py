@@ -8,9 +8,9 @@ import psycopg2
 import pytest
 
 from dse_util import SPACES, start_dse
-from knobfusion_py.dse import sampling
-from knobfusion_py.dse.space import design_hash, load_space
-from knobfusion_py.dse.store import open_store
+from knobfusion.dse import sampling
+from knobfusion.dse.space import design_hash, load_space
+from knobfusion.dse.store import open_store
 from pg_server import PostgresServer
 
 

@@ -5,9 +5,9 @@ import signal
 import optuna
 
 from dse_util import SPACES, TINY_INPUT, done_count, run_dse, sql, start_dse, wait_for
-from knobfusion_py.dse import sampling
-from knobfusion_py.dse.space import design_hash, load_space
-from knobfusion_py.results_io import read_results_csv
+from knobfusion.dse import sampling
+from knobfusion.dse.space import design_hash, load_space
+from knobfusion.analysis.results_io import read_results_csv
 
 
 def planned_hashes(space_file, n, seed):

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from conftest import REPO
-from knobfusion_py.dse import sampling
-from knobfusion_py.dse.binary_check import check_space
-from knobfusion_py.dse.space import SpaceError, design_hash, load_space
+from knobfusion.dse import sampling
+from knobfusion.dse.binary_check import check_space
+from knobfusion.dse.space import SpaceError, design_hash, load_space
 
 SPACES = REPO / "dse" / "spaces"
 PAPER_COUNTS = {"depth_fusion_paper": (18432, 1368), "raycasting_paper": (384, 384),
@@ -128,7 +128,7 @@ def test_a_study_space_is_the_binarys_kernel_space_restricted(kf_binary):
 
 
 def test_a_rule_clause_marked_never_forbids_what_it_applies_to():
-    from knobfusion_py.dse.space import Rule
+    from knobfusion.dse.space import Rule
     rule = Rule(id="X", text="", when={"a": (1,)}, require={}, never=True)
     assert rule.holds({"a": np.array([0, 1, 1])}).tolist() == [True, False, False]
 
@@ -183,7 +183,7 @@ def test_knobfusion_dse_forwards_to_the_python_driver(kf_binary):
 
 
 def test_listed_designs_go_to_the_space_of_their_run_arguments():
-    from knobfusion_py.dse.worker import listed_design
+    from knobfusion.dse.worker import listed_design
 
     plain, combined = space("baseline_cpu"), space("baseline_cpu_combined")
     spaces = [plain, combined]

@@ -4,7 +4,7 @@ import struct
 import numpy as np
 import pytest
 
-from knobfusion_py import mesh_render
+from knobfusion import mesh_render
 
 
 def write_binary_ply(path, verts, faces):

@@ -90,4 +90,10 @@ void apply_json_file(PipelineConfig& config, const std::string& path) {
   apply_json(config, j, path);
 }
 
+void validate(const PipelineConfig& config) {
+  config.map.validate();
+  validate(config.icp);
+  validate(config.backend);
+}
+
 }  // namespace kf

@@ -12,5 +12,7 @@ nlohmann::json to_json_value(const PipelineConfig& config);
 void apply_json(PipelineConfig& config, const nlohmann::json& j, const std::string& source);
 // Reads a JSON file and applies it; errors name the file.
 void apply_json_file(PipelineConfig& config, const std::string& path);
+// Throws kf::Error naming the setting that is out of range (map, ICP, backend sections).
+void validate(const PipelineConfig& config);
 
 }  // namespace kf

@@ -19,26 +19,15 @@ RunSummary run_sequence(Pipeline& pipeline, const Sequence& sequence, const RunO
   while (std::optional<PrefetchedFrame> item = prefetcher.next_result()) {
     FrameLog log;
     log.index = item->index;
-    ++summary.frames;
     if (!item->frame) {
       log.load_error = item->error;
-      ++summary.load_errors;
       fmt::print(stderr, "\nknobfusion: frame {} skipped: {}\n", item->index, item->error);
     } else {
       log.timestamp_s = item->frame->timestamp_s;
       Stopwatch frame_clock;
       log.result = pipeline.process(*item->frame, sequence.ground_truth_pose(item->index));
       log.frame_ms = frame_clock.elapsed_ms();
-      summary.pipeline_s += log.frame_ms / 1000.0;
       const FrameResult& r = log.result;
-      summary.dropped_blocks += r.allocation.dropped_blocks;
-      if (r.fused) {
-        ++summary.fused;
-      } else if (!r.tracking.failure.empty()) {
-        ++summary.tracking_failures;
-      } else {
-        ++summary.skipped_other;
-      }
       if (!r.skipped_reason.empty())
         fmt::print(stderr, "\nknobfusion: frame {}: {}\n", item->index, r.skipped_reason);
       if (r.allocation.dropped_blocks > 0)
@@ -49,12 +38,31 @@ RunSummary run_sequence(Pipeline& pipeline, const Sequence& sequence, const RunO
                    r.allocation.dropped_excess_full);
     }
     if (options.on_frame) options.on_frame(log, item->frame ? &*item->frame : nullptr);
-    summary.log.push_back(std::move(log));
+    record_frame(summary, std::move(log));
     progress.update(summary.frames);
   }
   progress.finish();
   summary.wall_s = wall.elapsed_ms() / 1000.0;
   return summary;
+}
+
+void record_frame(RunSummary& summary, FrameLog log) {
+  ++summary.frames;
+  if (!log.load_error.empty()) {
+    ++summary.load_errors;
+  } else {
+    summary.pipeline_s += log.frame_ms / 1000.0;
+    const FrameResult& r = log.result;
+    summary.dropped_blocks += r.allocation.dropped_blocks;
+    if (r.fused) {
+      ++summary.fused;
+    } else if (!r.tracking.failure.empty()) {
+      ++summary.tracking_failures;
+    } else {
+      ++summary.skipped_other;
+    }
+  }
+  summary.log.push_back(std::move(log));
 }
 
 }  // namespace kf

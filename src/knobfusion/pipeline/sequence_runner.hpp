@@ -41,4 +41,8 @@ struct RunOptions {
 
 RunSummary run_sequence(Pipeline& pipeline, const Sequence& sequence, const RunOptions& options);
 
+// Counts a frame's log into the summary (fused, tracking failure, skipped, load error, dropped
+// blocks, pipeline time) and appends it; for callers that feed frames themselves.
+void record_frame(RunSummary& summary, FrameLog log);
+
 }  // namespace kf

@@ -2,7 +2,7 @@
 with Lambertian shading, seen from a chosen point (or a pose of a trajectory). Meant for README
 and report figures; a viewer such as MeshLab shows more.
 
-    python -m knobfusion_py.mesh_render MESH.ply OUT.png [--width 960] [--view azimuth,elevation]
+    python -m knobfusion.mesh_render MESH.ply OUT.png [--width 960] [--view azimuth,elevation]
         [--trajectory trajectory.txt --frame N --back METRES]
 """
 from __future__ import annotations

@@ -24,7 +24,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .. import results_schema as rs
+from ..analysis import results_schema as rs
 from .space import DesignSpace
 
 # Per kernel: the OpenCL kernel under test (report.json "kernels") and the backend flags.

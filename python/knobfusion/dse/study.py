@@ -20,7 +20,7 @@ import warnings
 
 import optuna
 
-from .. import results_schema as rs
+from ..analysis import results_schema as rs
 from .space import DesignSpace
 from .store import optuna_url
 

@@ -1,4 +1,4 @@
-"""Design-space exploration (`knobfusion dse`, `python -m knobfusion_py.dse`).
+"""Design-space exploration (`knobfusion dse`, `python -m knobfusion.dse`).
 
 space (space files: knobs, value lists, rules), sampling (full, random, Latin-hypercube
 plans), evaluate (one design = one `knobfusion run` of the benchmark, read into a

@@ -17,9 +17,9 @@ import sys
 
 import pandas as pd
 
-from .. import markdown
-from .. import results_schema as rs
-from ..results_io import ResultsError, load_results
+from ..analysis import markdown
+from ..analysis import results_schema as rs
+from ..analysis.results_io import ResultsError, load_results
 
 STAGE_OF_KERNEL = {"depth_fusion": "fuse", "raycasting": "raycast", "combined": "combined",
                    "icp": "track"}

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import results_schema as rs
+from ..analysis import results_schema as rs
 from .kernel_spaces import KernelSpaceError, kernel_space
 
 # The binary's kernel names (knobfusion knobs list) per results_schema kernel.

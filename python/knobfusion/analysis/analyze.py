@@ -1,4 +1,4 @@
-"""`python -m knobfusion_py.analyze RESULTS... --out DIR`: LASSO, Pareto fronts and figures of
+"""`python -m knobfusion.analysis.analyze RESULTS... --out DIR`: LASSO, Pareto fronts and figures of
 design-space results (the paper's CSVs or ours, CSV files, folders or SQLite files), written
 as DIR/report.md and DIR/figures/*.png. `knobfusion analyze` runs this."""
 from __future__ import annotations

@@ -6,7 +6,7 @@ import os
 import tempfile
 from pathlib import Path
 
-from .. import results_io
+from ..analysis import results_io
 
 
 def _atomic(path: Path, write) -> None:

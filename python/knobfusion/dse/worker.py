@@ -23,7 +23,7 @@ from pathlib import Path
 import optuna
 from tqdm import tqdm
 
-from .. import results_schema as rs
+from ..analysis import results_schema as rs
 from . import sampling, study as optuna_study
 from .export import export_csv
 from .space import DesignSpace, design_hash

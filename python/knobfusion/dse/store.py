@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .. import results_schema as rs
+from ..analysis import results_schema as rs
 
 CLAIMS = "dse_claims"
 _CLAIMS_DDL = (f'CREATE TABLE IF NOT EXISTS {CLAIMS} (study TEXT NOT NULL, design_hash TEXT NOT '

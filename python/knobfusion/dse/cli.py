@@ -1,4 +1,4 @@
-"""`python -m knobfusion_py.dse` (`knobfusion dse`): design-space exploration.
+"""`python -m knobfusion.dse` (`knobfusion dse`): design-space exploration.
 
   run     measure the designs of one or more space files (full enumeration, random or LHS
           plans, or an Optuna NSGA-II / TPE search) into a store: a SQLite file, or a

@@ -6,7 +6,7 @@ import time
 import zlib
 from dataclasses import dataclass
 
-from .. import results_schema as rs
+from ..analysis import results_schema as rs
 from .space import DesignSpace
 
 

@@ -1,6 +1,0 @@
-"""`python -m knobfusion_py.dse ...`: see cli.py."""
-import sys
-
-from .cli import main
-
-sys.exit(main())
