@@ -12,8 +12,7 @@ void add_analyze_command(CLI::App& app) {
                          "knobfusion.analysis; `knobfusion analyze --help` shows its options)");
   cmd->prefix_command();  // everything after `analyze` is the Python tool's
   cmd->set_help_flag();   // so that --help reaches it too
-  cmd->callback(
-      [cmd] { exec_python_module("analyze", "knobfusion.analysis", cmd->remaining()); });
+  cmd->callback([cmd] { exec_python_module("analyze", "knobfusion.analysis", cmd->remaining()); });
 }
 
 }  // namespace kf::cli

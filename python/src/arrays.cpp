@@ -24,7 +24,8 @@ void require_image_shape(const AnyArray& a, const char* name, const PinholeIntri
   if (!ok)
     throw nb::value_error(
         fmt::format("{}: shape {} does not match the intrinsics: expected ({}, {}{})", name,
-                    shape_text(a), K.height, K.width, ndim == 2 ? "" : fmt::format(", {}", channels))
+                    shape_text(a), K.height, K.width,
+                    ndim == 2 ? "" : fmt::format(", {}", channels))
             .c_str());
 }
 
@@ -32,8 +33,8 @@ void require_image_shape(const AnyArray& a, const char* name, const PinholeIntri
 template <class T>
 T element(const AnyArray& a, std::size_t y, std::size_t x, std::size_t c = 0) {
   const T* base = static_cast<const T*>(a.data());
-  std::int64_t offset = static_cast<std::int64_t>(y) * a.stride(0) +
-                        static_cast<std::int64_t>(x) * a.stride(1);
+  std::int64_t offset =
+      static_cast<std::int64_t>(y) * a.stride(0) + static_cast<std::int64_t>(x) * a.stride(1);
   if (a.ndim() == 3) offset += static_cast<std::int64_t>(c) * a.stride(2);
   return base[offset];
 }
@@ -87,9 +88,9 @@ ColorImage color_from_array(const AnyArray& color, const PinholeIntrinsics& K) {
   ColorImage out(K.width, K.height);
   for (int y = 0; y < K.height; ++y)
     for (int x = 0; x < K.width; ++x)
-      out.at(x, y) = Rgb8{element<std::uint8_t>(color, y, x, 0),
-                          element<std::uint8_t>(color, y, x, 1),
-                          element<std::uint8_t>(color, y, x, 2)};
+      out.at(x, y) =
+          Rgb8{element<std::uint8_t>(color, y, x, 0), element<std::uint8_t>(color, y, x, 1),
+               element<std::uint8_t>(color, y, x, 2)};
   return out;
 }
 

@@ -34,10 +34,8 @@ namespace {
 PinholeIntrinsics make_intrinsics(int width, int height, double fx, double fy, double cx,
                                   double cy) {
   for (const auto& [name, v] : {std::pair{"fx", fx}, {"fy", fy}, {"cx", cx}, {"cy", cy}})
-    if (!std::isfinite(v))
-      throw nb::value_error((std::string(name) + ": must be finite").c_str());
-  if (width <= 0 || height <= 0)
-    throw nb::value_error("width, height: must be positive");
+    if (!std::isfinite(v)) throw nb::value_error((std::string(name) + ": must be finite").c_str());
+  if (width <= 0 || height <= 0) throw nb::value_error("width, height: must be positive");
   if (fx <= 0 || fy <= 0) throw nb::value_error("fx, fy: must be positive");
   PinholeIntrinsics K;
   K.width = width;
@@ -49,7 +47,9 @@ PinholeIntrinsics make_intrinsics(int width, int height, double fx, double fy, d
   return K;
 }
 
-std::string default_settings_json() { return to_json_value(PipelineConfig{}).dump(); }
+std::string default_settings_json() {
+  return to_json_value(PipelineConfig{}).dump();
+}
 
 // Applies `overrides` (JSON) onto the defaults, validates, and returns the full settings.
 std::string resolve_settings_json(const std::string& overrides) {
@@ -92,7 +92,8 @@ nb::tuple trajectory_to_arrays(const Trajectory& t) {
   auto make = [](std::vector<double> v, std::initializer_list<std::size_t> shape) {
     auto* raw = new std::vector<double>(std::move(v));
     nb::capsule owner(raw, [](void* q) noexcept { delete static_cast<std::vector<double>*>(q); });
-    return nb::cast(nb::ndarray<nb::numpy, double>(raw->data(), shape.size(), shape.begin(), owner));
+    return nb::cast(
+        nb::ndarray<nb::numpy, double>(raw->data(), shape.size(), shape.begin(), owner));
   };
   return nb::make_tuple(make(std::move(ts), {t.size()}), make(std::move(poses), {t.size(), 4, 4}));
 }
@@ -207,8 +208,7 @@ RgbdFrame make_frame(PyPipeline& p, const AnyArray& depth, const std::optional<A
                      std::optional<double> timestamp, double depth_scale_m) {
   RgbdFrame frame;
   frame.index = p.frames();
-  if (timestamp && !std::isfinite(*timestamp))
-    throw nb::value_error("timestamp: must be finite");
+  if (timestamp && !std::isfinite(*timestamp)) throw nb::value_error("timestamp: must be finite");
   frame.timestamp_s = timestamp.value_or(static_cast<double>(frame.index) / 30.0);
   frame.depth_m = depth_from_array(depth, p.intrinsics(), depth_scale_m);
   if (color) frame.color = color_from_array(*color, p.intrinsics());
@@ -273,17 +273,21 @@ NB_MODULE(_core, m) {
   });
 
   nb::class_<PinholeIntrinsics>(m, "Intrinsics")
-      .def("__init__",
-           [](PinholeIntrinsics* self, int width, int height, double fx, double fy, double cx,
-              double cy) { new (self) PinholeIntrinsics(make_intrinsics(width, height, fx, fy, cx, cy)); },
-           "width"_a, "height"_a, "fx"_a, "fy"_a, "cx"_a, "cy"_a)
+      .def(
+          "__init__",
+          [](PinholeIntrinsics* self, int width, int height, double fx, double fy, double cx,
+             double cy) {
+            new (self) PinholeIntrinsics(make_intrinsics(width, height, fx, fy, cx, cy));
+          },
+          "width"_a, "height"_a, "fx"_a, "fy"_a, "cx"_a, "cy"_a)
       .def_ro("width", &PinholeIntrinsics::width)
       .def_ro("height", &PinholeIntrinsics::height)
       .def_prop_ro("fx", [](const PinholeIntrinsics& K) { return K.fx; })
       .def_prop_ro("fy", [](const PinholeIntrinsics& K) { return K.fy; })
       .def_prop_ro("cx", [](const PinholeIntrinsics& K) { return K.cx; })
       .def_prop_ro("cy", [](const PinholeIntrinsics& K) { return K.cy; })
-      .def("__repr__", [](const PinholeIntrinsics& K) { return "Intrinsics(" + K.to_string() + ")"; })
+      .def("__repr__",
+           [](const PinholeIntrinsics& K) { return "Intrinsics(" + K.to_string() + ")"; })
       .def("__eq__", [](const PinholeIntrinsics& a, const PinholeIntrinsics& b) { return a == b; });
 
   m.def("default_settings_json", &default_settings_json);
@@ -307,28 +311,32 @@ NB_MODULE(_core, m) {
             }
             return frame_result(r, p);
           },
-          "depth"_a, "color"_a = nb::none(), "timestamp"_a = nb::none(),
-          "depth_scale_m"_a = 0.0, "ground_truth_T_W_C"_a = nb::none())
+          "depth"_a, "color"_a = nb::none(), "timestamp"_a = nb::none(), "depth_scale_m"_a = 0.0,
+          "ground_truth_T_W_C"_a = nb::none())
       .def_prop_ro("intrinsics", &PyPipeline::intrinsics)
       .def_prop_ro("frames", &PyPipeline::frames)
-      .def("trajectory", [](PyPipeline& p) { return trajectory_to_arrays(p.pipeline().trajectory()); })
-      .def("model_points", [](PyPipeline& p) { return map_to_array(p.pipeline().last_raycast().points_W); })
-      .def("model_normals", [](PyPipeline& p) { return map_to_array(p.pipeline().last_raycast().normals_W); })
-      .def("render",
-           [](PyPipeline& p, const std::optional<AnyArray>& pose) {
-             RgbaImage img;
-             if (pose) {
-               const Pose T = pose_from_array(*pose, "T_W_C");
-               nb::gil_scoped_release release;
-               img = p.pipeline().render_from(T);
-             } else {
-               img = render_shaded(p.pipeline().last_raycast());
-             }
-             return byte_array(reinterpret_cast<const std::uint8_t*>(img.data()),
-                               {static_cast<std::size_t>(img.height()),
-                                static_cast<std::size_t>(img.width()), 4});
-           },
-           "T_W_C"_a = nb::none())
+      .def("trajectory",
+           [](PyPipeline& p) { return trajectory_to_arrays(p.pipeline().trajectory()); })
+      .def("model_points",
+           [](PyPipeline& p) { return map_to_array(p.pipeline().last_raycast().points_W); })
+      .def("model_normals",
+           [](PyPipeline& p) { return map_to_array(p.pipeline().last_raycast().normals_W); })
+      .def(
+          "render",
+          [](PyPipeline& p, const std::optional<AnyArray>& pose) {
+            RgbaImage img;
+            if (pose) {
+              const Pose T = pose_from_array(*pose, "T_W_C");
+              nb::gil_scoped_release release;
+              img = p.pipeline().render_from(T);
+            } else {
+              img = render_shaded(p.pipeline().last_raycast());
+            }
+            return byte_array(
+                reinterpret_cast<const std::uint8_t*>(img.data()),
+                {static_cast<std::size_t>(img.height()), static_cast<std::size_t>(img.width()), 4});
+          },
+          "T_W_C"_a = nb::none())
       .def("extract_mesh",
            [](PyPipeline& p) {
              Mesh mesh;
@@ -338,12 +346,13 @@ NB_MODULE(_core, m) {
              }
              return mesh_arrays(mesh);
            })
-      .def("save_mesh",
-           [](PyPipeline& p, const std::string& path) {
-             nb::gil_scoped_release release;
-             write_ply(path, p.pipeline().extract_mesh());
-           },
-           "path"_a)
+      .def(
+          "save_mesh",
+          [](PyPipeline& p, const std::string& path) {
+            nb::gil_scoped_release release;
+            write_ply(path, p.pipeline().extract_mesh());
+          },
+          "path"_a)
       .def("report_json", &PyPipeline::report_json);
 
   nb::class_<PyDataset>(m, "Dataset")

@@ -45,16 +45,17 @@ class FedFrames : public Sequence {
 PyPipeline::PyPipeline(const std::string& settings_json, const PinholeIntrinsics& K)
     : K_(K), devices_(std::make_unique<DeviceRegistry>()) {
   const PipelineConfig config = config_from_json(settings_json);
-  pipeline_ = std::make_unique<Pipeline>(
-      config, K, make_map_backend(config, *devices_, K.width, K.height),
-      make_icp_backend(config, *devices_, K.width, K.height));
+  pipeline_ =
+      std::make_unique<Pipeline>(config, K, make_map_backend(config, *devices_, K.width, K.height),
+                                 make_icp_backend(config, *devices_, K.width, K.height));
   backends_ = describe_backends(config, *devices_);
 }
 
 FrameResult PyPipeline::process(const RgbdFrame& frame,
                                 const std::optional<Pose>& ground_truth_T_W_C) {
   std::map<std::string, std::size_t> before;
-  for (const auto& [stage, samples] : pipeline_->timings().samples()) before[stage] = samples.size();
+  for (const auto& [stage, samples] : pipeline_->timings().samples())
+    before[stage] = samples.size();
   FrameLog log;
   log.index = frame.index;
   log.timestamp_s = frame.timestamp_s;

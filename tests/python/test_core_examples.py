@@ -1,4 +1,5 @@
 """examples/*.py run as a user runs them (short inputs) and do what they say."""
+import os
 import subprocess
 import sys
 
@@ -6,8 +7,11 @@ from conftest import REPO
 
 
 def run_example(name, *args, cwd):
+    path = os.pathsep.join(os.path.abspath(p)
+                           for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p)
     r = subprocess.run([sys.executable, str(REPO / "examples" / name), *map(str, args)],
-                       capture_output=True, text=True, timeout=900, cwd=cwd)
+                       capture_output=True, text=True, timeout=900, cwd=cwd,
+                       env={**os.environ, "PYTHONPATH": path})
     assert r.returncode == 0, r.stderr
     return r.stdout
 

@@ -40,7 +40,30 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PipelineConfig, map, preprocess,
 
 namespace {
 
-// Every key of `given` must exist in `known` (recursively for objects).
+// What a setting's value must be, by the type of its default.
+const char* kind_of(const nlohmann::json& v) {
+  if (v.is_boolean()) return "true or false";
+  if (v.is_number_integer()) return "an integer";
+  if (v.is_number()) return "a number";
+  if (v.is_string()) return "a string";
+  if (v.is_array()) return "a list";
+  return "an object";
+}
+
+bool same_kind(const nlohmann::json& given, const nlohmann::json& known) {
+  if (known.is_number_integer()) return given.is_number_integer();
+  if (known.is_number()) return given.is_number();
+  if (known.is_array()) {
+    if (!given.is_array()) return false;
+    for (const nlohmann::json& e : given)
+      if (!known.empty() && !same_kind(e, known.front())) return false;
+    return true;
+  }
+  return std::string(kind_of(given)) == kind_of(known);
+}
+
+// Every key of `given` must exist in `known` (recursively for objects), its value of the kind
+// of the default's, so that a refusal names the setting.
 void check_keys(const nlohmann::json& given, const nlohmann::json& known, const std::string& path,
                 const std::string& source) {
   if (!given.is_object()) return;
@@ -48,7 +71,13 @@ void check_keys(const nlohmann::json& given, const nlohmann::json& known, const 
   for (const auto& [key, value] : given.items()) {
     const std::string sub = path.empty() ? key : path + "." + key;
     if (!known.contains(key)) throw Error(fmt::format("{}: unknown setting '{}'", source, sub));
-    if (value.is_object()) check_keys(value, known.at(key), sub, source);
+    const nlohmann::json& default_value = known.at(key);
+    if (value.is_object()) {
+      check_keys(value, default_value, sub, source);
+    } else if (!same_kind(value, default_value)) {
+      throw Error(fmt::format("{}: setting '{}' must be {}, not {}", source, sub,
+                              kind_of(default_value), value.dump()));
+    }
   }
 }
 
@@ -68,9 +97,7 @@ void apply_json(PipelineConfig& config, const nlohmann::json& j, const std::stri
   // kernel's name), settings out of range.
   try {
     config = merged.get<PipelineConfig>();
-    config.map.validate();
-    validate(config.icp);
-    validate(config.backend);
+    validate(config);
   } catch (const nlohmann::json::exception& e) {
     throw Error(fmt::format("{}: {}", source, e.what()));
   } catch (const Error& e) {

@@ -56,6 +56,16 @@ TEST(ConfigJson, RefusesUnknownKeysAndBadValuesNamingThem) {
   const std::string backend = error_of({{"backend", {{"icp", "cuda"}}}});
   EXPECT_NE(backend.find("backend.icp"), std::string::npos) << backend;
   EXPECT_NE(backend.find("cuda"), std::string::npos) << backend;
+  // A value of the wrong kind names its setting and what it must be.
+  EXPECT_EQ(error_of({{"map", {{"voxel_size_m", "big"}}}}),
+            "my.json: setting 'map.voxel_size_m' must be a number, not \"big\"");
+  EXPECT_EQ(error_of({{"map", {{"max_weight", 50.5}}}}),
+            "my.json: setting 'map.max_weight' must be an integer, not 50.5");
+  EXPECT_EQ(error_of({{"icp", {{"iterations", {4, "six"}}}}}),
+            "my.json: setting 'icp.iterations' must be a list, not [4,\"six\"]");
+  EXPECT_EQ(error_of({{"fuse_color", 1}}),
+            "my.json: setting 'fuse_color' must be true or false, not 1");
+  EXPECT_EQ(error_of({{"map", {{"max_weight", 50}}}, {"motion_prior", 1}}), "");  // 1 is a number
 }
 
 }  // namespace
