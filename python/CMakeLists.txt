@@ -23,3 +23,10 @@ if(KF_WITH_OPENCL)
 endif()
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/knobfusion)
 install(TARGETS _core LIBRARY DESTINATION knobfusion COMPONENT python)
+# Type stubs of the module (nanobind's stubgen), beside it and in the wheel.
+nanobind_add_stub(_core_stub MODULE knobfusion._core
+                  OUTPUT ${PROJECT_BINARY_DIR}/python/knobfusion/_core.pyi
+                  PYTHON_PATH ${PROJECT_SOURCE_DIR}/python ${PROJECT_BINARY_DIR}/python
+                  DEPENDS _core)
+install(FILES ${PROJECT_BINARY_DIR}/python/knobfusion/_core.pyi DESTINATION knobfusion
+        COMPONENT python)

@@ -5,7 +5,7 @@
 # sequence imports the package from there alone (not from the sources).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-python=build/venv/bin/python
+python="$PWD/build/venv/bin/python"
 target="$PWD/build/pip-target"
 rm -rf "$target"
 CMAKE_GENERATOR="Unix Makefiles" "$python" -m pip install -q --no-build-isolation --no-deps \
