@@ -47,6 +47,8 @@ def main(argv=None) -> int:
     args = parse_args(sys.argv[1:] if argv is None else argv)
     try:
         loaded = load_results(args.results)
+        if loaded.unknown_columns:
+            print(f"knobfusion analyze: note: {loaded.unknown_columns_note()}", file=sys.stderr)
         for column, wanted in (("kernel", args.kernel), ("benchmark", args.benchmark),
                                ("device", args.device)):
             loaded.table = _select(loaded.table, column, wanted, column)

@@ -28,6 +28,16 @@ PAPER_STAGE_OF_KERNEL = {
     "icp": "Tracking1",
     "combined": "Fusion_integrate",
     "baseline": "Total_time",
+    "combined_icp": "Total_time",
+    "depth_fusion_raycasting_icp": "Total_time",
+}
+# The device time of the kernel alone, where a file has it (the paper's DE5 files): a better
+# measure of the kernel than its whole stage, which includes host work.
+PAPER_KERNEL_TIME_OF_KERNEL = {
+    "depth_fusion": "Fusion_integrate_Kernel",
+    "raycasting": "Raycast_CreateICPMaps_Kernel",
+    "icp": "Tracking1_Kernel",
+    "combined": "Fusion_integrate_Kernel",
 }
 TOTAL_TIME = "Total_time"
 
@@ -49,8 +59,8 @@ def _has_values(df: pd.DataFrame, column: str) -> bool:
 
 def kernel_time_column(df: pd.DataFrame, kernel: str) -> str:
     """The time column that measures `kernel` in these rows."""
-    for ours in ("kernel_ms_median", "kernel_ms"):
-        if _has_values(df, ours):
+    for ours in ("kernel_ms_median", "kernel_ms", PAPER_KERNEL_TIME_OF_KERNEL.get(kernel)):
+        if ours and _has_values(df, ours):
             return ours
     stage = PAPER_STAGE_OF_KERNEL.get(kernel)
     if stage and _has_values(df, stage):

@@ -138,6 +138,8 @@ def build_report(loaded: LoadedResults, inputs: list[str], out_dir: Path,
              f" ({len(table)} rows from {len(loaded.sources)} files).\n\n"]
     for path, why in loaded.skipped:
         parts.append(f"- skipped `{Path(path).name}`: {why}\n")
+    if loaded.unknown_columns:
+        parts.append(f"- {loaded.unknown_columns_note()}\n")
     table3_done = False
     for (device, benchmark), group in table.groupby(["device", "benchmark"], sort=True,
                                                     dropna=False):

@@ -32,6 +32,15 @@ class LoadedResults:
     table: pd.DataFrame
     sources: list[str] = field(default_factory=list)
     skipped: list[tuple[str, str]] = field(default_factory=list)  # (path, why)
+    # Columns of the paper's files that the schema does not know: kept in the table (after the
+    # knobs), reported once each with the first file that has them.
+    unknown_columns: dict[str, str] = field(default_factory=dict)
+
+    def unknown_columns_note(self) -> str:
+        if not self.unknown_columns:
+            return ""
+        return "columns not in results_schema, kept as they are: " + ", ".join(
+            f"{c} (first in {Path(p).name})" for c, p in self.unknown_columns.items())
 
 
 SQLITE_SUFFIXES = (".sqlite", ".sqlite3", ".db")
@@ -47,6 +56,8 @@ def load_results(paths) -> LoadedResults:
             try:
                 frames.append(read_results_file(path))
                 out.sources.append(str(path))
+                for c in extra_columns(frames[-1]):
+                    out.unknown_columns.setdefault(c, str(path))
             except _NotADesignTable as e:
                 if explicit:
                     raise ResultsError(path, 0, str(e)) from None
@@ -77,6 +88,7 @@ def read_results_csv(path) -> pd.DataFrame:
         if "ID_x" not in raw.columns and "ID" not in raw.columns:
             raise _NotADesignTable("not a design table: no ID_x column")
         raw = paper_to_schema(raw, path, ResultsError)
+        return coerce(raw, path, first_line=2, keep_unknown=True)
     return coerce(raw, path, first_line=2)
 
 
@@ -99,11 +111,18 @@ def empty_table(knobs=()) -> pd.DataFrame:
     return pd.DataFrame(cols)
 
 
-def coerce(raw: pd.DataFrame, path, first_line: int) -> pd.DataFrame:
-    """Checks columns and values against the schema; returns the typed table."""
-    unknown = [c for c in raw.columns if c not in rs.COLUMN_BY_NAME
-               and not str(c).startswith(rs.KNOB_PREFIX)]
-    if unknown:
+def extra_columns(table: pd.DataFrame) -> list[str]:
+    """The columns of a read table that are neither the schema's nor knobs."""
+    return [c for c in table.columns if c not in rs.COLUMN_BY_NAME
+            and not str(c).startswith(rs.KNOB_PREFIX)]
+
+
+def coerce(raw: pd.DataFrame, path, first_line: int, keep_unknown: bool = False) -> pd.DataFrame:
+    """Checks columns and values against the schema; returns the typed table. Our own files
+    must not have unknown columns (a writer's bug); the paper's (keep_unknown) may: they are
+    kept after the knobs, numbers where every value is one, else text."""
+    unknown = extra_columns(raw)
+    if unknown and not keep_unknown:
         raise ResultsError(path, 1, f"unknown columns {unknown} (not in results_schema, no "
                                     f"'{rs.KNOB_PREFIX}' prefix)")
     missing = [c for c in rs.REQUIRED_COLUMNS if c not in raw.columns]
@@ -115,8 +134,12 @@ def coerce(raw: pd.DataFrame, path, first_line: int) -> pd.DataFrame:
         col = rs.COLUMN_BY_NAME.get(name)
         kind = col.sql_type if col else "REAL"
         out[name] = _typed(raw[name].reset_index(drop=True), kind, path, name, first_line)
+    for name in unknown:
+        numbers = pd.to_numeric(raw[name].reset_index(drop=True), errors="coerce")
+        text = raw[name].reset_index(drop=True)
+        out[name] = numbers if numbers.notna().sum() == text.notna().sum() else text
     _check_values(out, path, first_line)
-    return out[[c.name for c in rs.COLUMNS] + knobs]
+    return out[[c.name for c in rs.COLUMNS] + knobs + unknown]
 
 
 def _typed(values: pd.Series, kind: str, path, name: str, first_line: int) -> pd.Series:
@@ -160,7 +183,8 @@ def _expand(given: Path):
 
 def _concat(frames: list[pd.DataFrame]) -> pd.DataFrame:
     knobs = list(dict.fromkeys(k for f in frames for k in rs.knob_columns(f.columns)))
-    aligned = [f.reindex(columns=[c.name for c in rs.COLUMNS] + knobs) for f in frames]
+    extras = list(dict.fromkeys(c for f in frames for c in extra_columns(f)))
+    aligned = [f.reindex(columns=[c.name for c in rs.COLUMNS] + knobs + extras) for f in frames]
     table = pd.concat(aligned, ignore_index=True)
     for c in rs.COLUMNS:
         table[c.name] = table[c.name].astype(c.pandas_dtype)

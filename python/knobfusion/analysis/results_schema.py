@@ -56,6 +56,9 @@ KERNELS = {
     "icp": "ICP",
     "combined": "Combined",
     "baseline": "Baseline CPU",
+    # The paper's multi-kernel DE5 designs: several kernels in one FPGA image, one design a row.
+    "combined_icp": "Combined + ICP",
+    "depth_fusion_raycasting_icp": "Depth Fusion + Ray Casting + ICP",
 }
 
 
@@ -123,6 +126,10 @@ STAGE_TIME_COLUMNS = _cols(
     ("Fusion", "whole depth-fusion stage"), ("Fusion_allocate", "block allocation (CPU)"),
     ("Fusion_integrate", "integration kernel (the Combined kernel when kernel=combined)"),
     ("Total_time", "whole frame"),
+    # The DE5 files' device times of a stage's kernel alone (the stage minus its host work).
+    ("Tracking1_Kernel", "ICP kernel device time"),
+    ("Raycast_CreateICPMaps_Kernel", "ray-casting kernel device time"),
+    ("Fusion_integrate_Kernel", "fusion (or Combined) kernel device time"),
 )
 
 KERNEL_TIME_COLUMNS = (
