@@ -4,6 +4,7 @@
 
 #include "knobfusion/core/error.hpp"
 #include "knobfusion/pipeline/config_json.hpp"
+#include "knobfusion/pipeline/fed_frames.hpp"
 #include "knobfusion/pipeline/run_report.hpp"
 
 namespace kf::py {
@@ -21,24 +22,6 @@ PipelineConfig config_from_json(const std::string& settings_json) {
   validate(config);
   return config;
 }
-
-// The frames fed from Python, as the run report sees its sequence: no files, no ground truth.
-class FedFrames : public Sequence {
- public:
-  FedFrames(PinholeIntrinsics K, std::size_t n) : K_(K), n_(n) {}
-  std::string name() const override { return "frames fed from Python"; }
-  std::size_t size() const override { return n_; }
-  PinholeIntrinsics intrinsics() const override { return K_; }
-  RgbdFrame load(std::size_t) const override {
-    throw Error("frames fed from Python cannot be loaded again");
-  }
-  const Trajectory* ground_truth() const override { return nullptr; }
-  std::optional<Pose> ground_truth_pose(std::size_t) const override { return std::nullopt; }
-
- private:
-  PinholeIntrinsics K_;
-  std::size_t n_;
-};
 
 }  // namespace
 
@@ -71,7 +54,7 @@ FrameResult PyPipeline::process(const RgbdFrame& frame,
 }
 
 std::string PyPipeline::report_json() {
-  const FedFrames frames(K_, summary_.frames);
+  const FedFrames frames("frames fed from Python", K_, summary_.frames);
   const nlohmann::json report =
       make_run_report({"python", backends_}, frames, *pipeline_, summary_);
   return report.dump();

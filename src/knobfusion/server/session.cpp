@@ -6,28 +6,13 @@
 #include <fstream>
 
 #include "knobfusion/core/error.hpp"
+#include "knobfusion/pipeline/fed_frames.hpp"
 #include "knobfusion/pipeline/render.hpp"
 #include "knobfusion/pipeline/run_report.hpp"
 #include "knobfusion/server/log.hpp"
 
 namespace kf::server {
 namespace {
-
-// The streamed frames as a Sequence, so the report has the same shape as `knobfusion run`'s.
-class StreamedSequence : public Sequence {
- public:
-  StreamedSequence(PinholeIntrinsics K, std::size_t frames) : K_(K), frames_(frames) {}
-  std::string name() const override { return "stream"; }
-  std::size_t size() const override { return frames_; }
-  PinholeIntrinsics intrinsics() const override { return K_; }
-  RgbdFrame load(std::size_t) const override { throw Error("a live stream cannot be reloaded"); }
-  const Trajectory* ground_truth() const override { return nullptr; }
-  std::optional<Pose> ground_truth_pose(std::size_t) const override { return std::nullopt; }
-
- private:
-  PinholeIntrinsics K_;
-  std::size_t frames_;
-};
 
 double ms_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
@@ -140,17 +125,7 @@ void Session::process(QueuedFrame& item) {
   log.timestamp_s = item.frame.timestamp_s;
   log.result = done.result;
   log.frame_ms = done.process_ms;
-  ++summary_.frames;
-  summary_.pipeline_s += done.process_ms / 1000;
-  summary_.dropped_blocks += done.result.allocation.dropped_blocks;
-  if (done.result.fused) {
-    ++summary_.fused;
-  } else if (!done.result.tracking.failure.empty()) {
-    ++summary_.tracking_failures;
-  } else {
-    ++summary_.skipped_other;
-  }
-  summary_.log.push_back(log);
+  record_frame(summary_, std::move(log));
   dropped_blocks_total_ += done.result.allocation.dropped_blocks;
 
   if (item.sink) item.sink->deliver(done);
@@ -217,7 +192,7 @@ std::string Session::finish(const nlohmann::json& server_stats) {
     std::ofstream(options_.out_dir + "/report.json") << report.dump(2) << '\n';
     return options_.out_dir;
   }
-  const StreamedSequence sequence(K_, summary_.frames);
+  const FedFrames sequence("stream", K_, summary_.frames);
   RunDescription what{"stream", describe_backends(options_.config, devices_)};
   nlohmann::json report = make_run_report(what, sequence, *pipeline_, summary_);
   report["server"] = server;
