@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 from functools import lru_cache
 from pathlib import Path
@@ -16,7 +17,14 @@ REPO = Path(__file__).resolve().parents[3]
 
 
 def default_binary() -> str:
-    return os.environ.get("KF_BINARY", str(REPO / "build" / "knobfusion"))
+    """$KF_BINARY, else the source tree's build/knobfusion, else `knobfusion` on PATH (an
+    installed package is not in a source tree)."""
+    if os.environ.get("KF_BINARY"):
+        return os.environ["KF_BINARY"]
+    built = REPO / "build" / "knobfusion"
+    if built.exists():
+        return str(built)
+    return shutil.which("knobfusion") or str(built)
 
 
 class KernelSpaceError(ValueError):
