@@ -52,6 +52,18 @@ class Trajectory:
     def __len__(self) -> int:
         return len(self.timestamps)
 
+    def save_tum(self, path) -> None:
+        """The TUM benchmark's text format (timestamp tx ty tz qx qy qz qw), as
+        `knobfusion run` writes trajectory.txt."""
+        core.write_tum_trajectory(str(path), np.ascontiguousarray(self.timestamps, np.float64),
+                                  np.ascontiguousarray(self.poses, np.float64))
+
+    @classmethod
+    def load_tum(cls, path) -> "Trajectory":
+        """A TUM-format trajectory file (ground truth or estimate); ValueError naming the file
+        and line of a bad one."""
+        return cls(*core.read_tum_trajectory(str(path)))
+
 
 class Mesh(NamedTuple):
     vertices: np.ndarray  # (N, 3) float32, metres, world frame

@@ -14,6 +14,7 @@
 #include "knobfusion/eval/eval_json.hpp"
 #include "knobfusion/eval/rpe.hpp"
 #include "knobfusion/io/ply_writer.hpp"
+#include "knobfusion/io/trajectory_io.hpp"
 #include "knobfusion/pipeline/config_json.hpp"
 #include "knobfusion/pipeline/open_input.hpp"
 #include "knobfusion/pipeline/render.hpp"
@@ -388,5 +389,15 @@ NB_MODULE(_core, m) {
             .dump();
       },
       "est_timestamps"_a, "est_poses"_a, "gt_timestamps"_a, "gt_poses"_a, "delta_s"_a = 1.0);
+  m.def(
+      "write_tum_trajectory",
+      [](const std::string& path, const AnyArray& timestamps, const AnyArray& poses) {
+        write_tum_trajectory(path, trajectory_from_arrays(timestamps, poses, "trajectory"));
+      },
+      "path"_a, "timestamps"_a, "poses"_a);
+  m.def(
+      "read_tum_trajectory",
+      [](const std::string& path) { return trajectory_to_arrays(read_tum_trajectory(path)); },
+      "path"_a);
   bind_knobs(m);
 }

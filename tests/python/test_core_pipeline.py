@@ -40,7 +40,11 @@ def test_100_frames_of_fr1_xyz_track_as_the_cli_does(kf_binary, shared_data, tmp
     assert abs(ate["translation"]["rmse_m"] - want) < 1e-9
     cli_poses = np.loadtxt(tmp_path / "trajectory.txt")
     assert len(cli_poses) == 100
-    assert np.abs(slam.trajectory.poses[:, :3, 3] - cli_poses[:, 1:4]).max() < 1e-8  # the file has 9 decimals
+    assert np.abs(slam.trajectory.poses[:, :3, 3] - cli_poses[:, 1:4]).max() < 1e-8  # 9 decimals
+    slam.trajectory.save_tum(tmp_path / "ours.txt")
+    assert (tmp_path / "ours.txt").read_text() == (tmp_path / "trajectory.txt").read_text()
+    again = kf.Trajectory.load_tum(tmp_path / "trajectory.txt")
+    assert np.abs(again.poses - slam.trajectory.poses).max() < 1e-8
 
 
 def test_uint16_depth_with_a_scale_equals_metres(shared_data):
@@ -150,6 +154,18 @@ def test_two_pipelines_in_two_threads_give_what_they_give_alone():
     for t in threads:
         t.join()
     assert np.array_equal(got[0], alone[0]) and np.array_equal(got[1], alone[1])
+
+
+def test_one_pipeline_refuses_a_second_thread_while_busy():
+    data = kf.open_dataset("synthetic:frames=2")
+    slam = kf.Pipeline(None, data.intrinsics)
+    slam._busy.acquire()  # as while another thread is inside process()
+    try:
+        with pytest.raises(RuntimeError, match="in use by another thread"):
+            slam.process(data[0].depth)
+    finally:
+        slam._busy.release()
+    assert slam.process(data[0].depth).fused
 
 
 def test_mesh_render_and_model_maps(tmp_path):
