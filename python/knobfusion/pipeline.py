@@ -176,6 +176,21 @@ class Pipeline:
         with self._exclusive():
             self._core.save_mesh(str(path))
 
+    def save_map(self, path) -> None:
+        """The TSDF map and the last pose, as `knobfusion run --save-map` writes it
+        (docs/map_format.md); written to a temporary file renamed into place."""
+        with self._exclusive():
+            self._core.save_map(str(path))
+
+    def load_map(self, path, T_W_C: np.ndarray | None = None) -> dict:
+        """Go on from a saved map: the next frame is tracked against the model cast from T_W_C
+        (default: the pose saved with it). The config's map settings must be the map's.
+        ValueError naming the file: not a map file, newer version, truncated, corrupt, other
+        settings (the pipeline is then unchanged). Returns {"T_W_C", "timestamp", "frames"}."""
+        pose = None if T_W_C is None else _array(T_W_C, "T_W_C")
+        with self._exclusive():
+            return self._core.load_map(str(path), pose)
+
     def report(self) -> dict:
         """report.json's content (settings, backends, stage times, map, frames) so far."""
         with self._exclusive():

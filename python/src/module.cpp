@@ -354,7 +354,31 @@ NB_MODULE(_core, m) {
             write_ply(path, p.pipeline().extract_mesh());
           },
           "path"_a)
-      .def("report_json", &PyPipeline::report_json);
+      .def("report_json", &PyPipeline::report_json)
+      .def(
+          "save_map",
+          [](PyPipeline& p, const std::string& path) {
+            nb::gil_scoped_release release;
+            p.pipeline().save_map(path);
+          },
+          "path"_a)
+      .def(
+          "load_map",
+          [](PyPipeline& p, const std::string& path, const std::optional<AnyArray>& pose) {
+            std::optional<Pose> start;
+            if (pose) start = pose_from_array(*pose, "T_W_C");
+            MapFileState state;
+            {
+              nb::gil_scoped_release release;
+              state = p.pipeline().load_map(path, start);
+            }
+            nb::dict d;
+            d["T_W_C"] = pose_to_array(state.T_W_C);
+            d["timestamp"] = state.timestamp_s;
+            d["frames"] = state.frames;
+            return d;
+          },
+          "path"_a, "T_W_C"_a = nb::none());
 
   nb::class_<PyDataset>(m, "Dataset")
       .def(nb::init<const std::string&, bool, bool, const std::string&>(), "spec"_a,

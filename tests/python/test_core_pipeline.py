@@ -156,6 +156,29 @@ def test_two_pipelines_in_two_threads_give_what_they_give_alone():
     assert np.array_equal(got[0], alone[0]) and np.array_equal(got[1], alone[1])
 
 
+def test_save_and_load_map_go_on_where_the_run_stopped(tmp_path):
+    data = kf.open_dataset(SYNTHETIC)
+    frames = list(data)
+    whole, _ = fuse(data)
+    first = kf.Pipeline(None, data.intrinsics)
+    for f in frames[:15]:
+        first.process(f.depth, timestamp=f.timestamp)
+    first.save_map(tmp_path / "m.kfmap")
+    resumed = kf.Pipeline(None, data.intrinsics)
+    state = resumed.load_map(tmp_path / "m.kfmap")
+    assert state["frames"] == 15 and np.array_equal(state["T_W_C"], first.trajectory.poses[-1])
+    for f in frames[15:]:
+        resumed.process(f.depth, timestamp=f.timestamp)
+    assert np.abs(resumed.trajectory.poses - whole.trajectory.poses[15:]).max() < 1e-6
+    (tmp_path / "bad.kfmap").write_bytes((tmp_path / "m.kfmap").read_bytes()[:5000])
+    fresh = kf.Pipeline(None, data.intrinsics)
+    with pytest.raises(ValueError, match="bad.kfmap: truncated"):
+        fresh.load_map(tmp_path / "bad.kfmap")
+    other = kf.Pipeline({"map": {"voxel_size_m": 0.02}}, data.intrinsics)
+    with pytest.raises(ValueError, match="map.voxel_size_m = 0.01, this run has 0.02"):
+        other.load_map(tmp_path / "m.kfmap")
+
+
 def test_one_pipeline_refuses_a_second_thread_while_busy():
     data = kf.open_dataset("synthetic:frames=2")
     slam = kf.Pipeline(None, data.intrinsics)

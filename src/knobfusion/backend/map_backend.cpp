@@ -10,4 +10,8 @@ void MapBackend::select_visible(const PinholeIntrinsics& K, const Pose& T_W_C) {
   allocator_.find_visible(map_, K, T_W_C);
 }
 
+void MapBackend::restore_visible(std::vector<int> slots) {
+  allocator_.restore_visible(std::move(slots));
+}
+
 }  // namespace kf

@@ -40,6 +40,8 @@ class MapBackend {
   // Makes the visible list every allocated block in view of (K, T_W_C), without allocating:
   // ray casting a model from a pose other than the last frame's (rendering, tests).
   virtual void select_visible(const PinholeIntrinsics& K, const Pose& T_W_C);
+  // Makes `slots` the visible list (a loaded map's last frame's), without allocating.
+  virtual void restore_visible(std::vector<int> slots);
   // Fuses the frame into the visible blocks.
   virtual void integrate(const MapFrame& frame) = 0;
   // Casts the view (K, T_W_C) through the visible blocks.
@@ -52,6 +54,8 @@ class MapBackend {
   virtual void integrate_and_cast(const MapFrame& frame, RaycastResult& out) = 0;
   // Makes map() hold the latest voxels (device backends download them; meshing needs this).
   virtual void sync_to_host() {}
+  // Makes the device hold map()'s contents after they were replaced on the host (a loaded map).
+  virtual void sync_to_device() {}
   // Device time of every kernel launch so far, and each built kernel's cost (empty on the CPU).
   virtual KernelReport kernel_report() { return {}; }
 

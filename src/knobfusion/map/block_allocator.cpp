@@ -45,6 +45,13 @@ void BlockAllocator::reset() {
   visible_slots_.clear();
 }
 
+void BlockAllocator::restore_visible(std::vector<int> slots) {
+  reset();
+  begin_frame();
+  for (int slot : slots) visible_stamp_[static_cast<std::size_t>(slot)] = frame_;
+  visible_slots_ = std::move(slots);
+}
+
 void BlockAllocator::begin_frame() {
   if (++frame_ == 0) {  // wrapped after 2^32 frames: clear the stamps once
     std::fill(visible_stamp_.begin(), visible_stamp_.end(), 0);

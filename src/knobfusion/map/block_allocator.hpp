@@ -29,6 +29,9 @@ class BlockAllocator {
   const std::vector<int>& visible_slots() const { return visible_slots_; }
   // Forgets the visible list (after the map was reset).
   void reset();
+  // Makes `slots` the visible list, as if the frame that listed them had just been allocated
+  // (a loaded map goes on with its last frame's list).
+  void restore_visible(std::vector<int> slots);
 
  private:
   void begin_frame();

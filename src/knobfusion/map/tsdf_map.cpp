@@ -135,6 +135,21 @@ void TsdfMap::copy_from(const TsdfMap& other) {
   changes_.reset = true;
 }
 
+void TsdfMap::restore(std::vector<kf_hash_entry> entries, const kf_voxel* voxels,
+                      const kf_voxel_rgb* colors, int blocks, int used_excess) {
+  if (entries.size() != entries_.size() || blocks < 0 || blocks > config_.num_blocks ||
+      used_excess < 0 || used_excess > config_.excess_size || (colors_ && !colors && blocks > 0))
+    throw Error("TsdfMap::restore: the saved map does not fit this map's configuration");
+  entries_ = std::move(entries);
+  next_block_ = blocks;
+  next_excess_ = used_excess;
+  const std::size_t n = static_cast<std::size_t>(blocks) * KF_BLOCK_VOXELS;
+  std::copy(voxels, voxels + n, voxels_.get());
+  if (colors_) std::copy(colors, colors + n, colors_.get());
+  changes_ = {};
+  changes_.reset = true;
+}
+
 TsdfMap::Changes TsdfMap::take_changes() {
   Changes out = std::move(changes_);
   changes_ = {};

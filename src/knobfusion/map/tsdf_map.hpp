@@ -54,6 +54,11 @@ class TsdfMap {
   // Makes this map a copy of `other` (same configuration required; throws kf::Error
   // otherwise). Marks everything changed (Changes::reset) so device mirrors re-upload.
   void copy_from(const TsdfMap& other);
+  // Replaces the contents with a saved map's (map_file.cpp validates it first): the whole hash
+  // table, the first `blocks` pool blocks' voxels (and colours when the map has them), and
+  // `used_excess` excess entries in use. Marks everything changed, as copy_from.
+  void restore(std::vector<kf_hash_entry> entries, const kf_voxel* voxels,
+               const kf_voxel_rgb* colors, int blocks, int used_excess);
 
   // Slots written and pool blocks allocated since the last take_changes(): what a device
   // mirror must upload (a few per frame, never the whole table).

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "knobfusion/core/error.hpp"
 #include "knobfusion/map/mesh_extraction.hpp"
 #include "knobfusion/pipeline/render.hpp"
 #include "knobfusion/tracking/motion_model.hpp"
@@ -19,6 +20,8 @@ Pipeline::Pipeline(PipelineConfig config, const PinholeIntrinsics& K,
 FrameResult Pipeline::process(const RgbdFrame& frame,
                               const std::optional<Pose>& ground_truth_T_W_C) {
   Stopwatch total;
+  ++frames_;
+  last_timestamp_s_ = frame.timestamp_s;
   FrameResult result;
   result.index = frame.index;
   result.timestamp_s = frame.timestamp_s;
@@ -121,6 +124,34 @@ void Pipeline::fuse_and_cast(const DepthImage& depth, const RgbdFrame& frame, co
 Mesh Pipeline::extract_mesh() {
   map_->sync_to_host();
   return kf::extract_mesh(map_->map());
+}
+
+void Pipeline::save_map(const std::string& path) {
+  map_->sync_to_host();
+  kf::save_map(path, map_->map(),
+               {last_good_T_W_C_, last_timestamp_s_, frames_, map_->allocator().visible_slots()});
+}
+
+MapFileState Pipeline::load_map(const std::string& path, const std::optional<Pose>& T_W_C) {
+  if (T_W_C && !is_valid_pose(*T_W_C, 1e-4))
+    throw Error("the initial pose is not a rigid transform");
+  const MapFileState state = kf::load_map(path, map_->map());
+  map_->sync_to_device();
+  const Pose start = T_W_C.value_or(state.T_W_C);
+  // The model the next frame is tracked against, as after the saved frame was fused: cast
+  // through that frame's visible blocks (another pose: the blocks in its view).
+  if (T_W_C || state.visible_slots.empty()) {
+    map_->select_visible(K_, start);
+  } else {
+    map_->restore_visible(state.visible_slots);
+  }
+  map_->raycast(K_, start, config_.raycast, raycast_);
+  has_model_ = map_->map().allocated_blocks() > 0;
+  last_good_T_W_C_ = start;
+  forget_motion();
+  frames_ = state.frames;
+  last_timestamp_s_ = state.timestamp_s;
+  return state;
 }
 
 RgbaImage Pipeline::render_from(const Pose& T_W_C) {

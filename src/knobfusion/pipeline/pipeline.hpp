@@ -11,6 +11,7 @@
 #include "knobfusion/core/frame.hpp"
 #include "knobfusion/core/mesh.hpp"
 #include "knobfusion/core/timer.hpp"
+#include "knobfusion/map/map_file.hpp"
 #include "knobfusion/pipeline/pipeline_config.hpp"
 #include "knobfusion/tracking/icp_tracker.hpp"
 
@@ -46,6 +47,11 @@ class Pipeline {
   IcpBackend& icp_backend() { return *icp_backend_; }
   // The mesh of the map (downloads device voxels first).
   Mesh extract_mesh();
+  // Saves the map with the last pose (map/map_file.hpp); downloads device voxels first.
+  void save_map(const std::string& path);
+  // Loads a saved map and goes on from it: the next frame is tracked against the model ray
+  // cast from `T_W_C` (default: the pose saved with the map). Returns the file's state.
+  MapFileState load_map(const std::string& path, const std::optional<Pose>& T_W_C = {});
   // Ray casts the model from any pose (visible list of that view) and shades it.
   RgbaImage render_from(const Pose& T_W_C);
 
@@ -71,6 +77,8 @@ class Pipeline {
   // consecutive frames (a failed or skipped frame in between resets it).
   std::optional<Pose> previous_good_T_W_C_;
   bool last_frame_accepted_ = false;
+  double last_timestamp_s_ = 0;
+  std::uint64_t frames_ = 0;  // frames processed, those of a loaded map included
 };
 
 }  // namespace kf

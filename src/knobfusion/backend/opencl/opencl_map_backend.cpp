@@ -209,6 +209,15 @@ void OpenClMapBackend::select_visible(const PinholeIntrinsics& K, const Pose& T_
   }
 }
 
+void OpenClMapBackend::restore_visible(std::vector<int> slots) {
+  MapBackend::restore_visible(std::move(slots));
+  try {
+    upload_visible();
+  } catch (const cl::Error& e) {
+    throw_cl_error(e, "uploading the visible list");
+  }
+}
+
 void OpenClMapBackend::upload_frame(const MapFrame& frame) {
   if (frame.depth_m->width() != width_ || frame.depth_m->height() != height_)
     throw Error(fmt::format("OpenCL backend built for {}x{} images got {}x{}", width_, height_,

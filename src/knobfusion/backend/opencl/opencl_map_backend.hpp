@@ -40,6 +40,7 @@ class OpenClMapBackend final : public MapBackend {
   std::string name() const override { return "opencl"; }
   AllocationStats allocate(const MapFrame& frame) override;
   void select_visible(const PinholeIntrinsics& K, const Pose& T_W_C) override;
+  void restore_visible(std::vector<int> slots) override;
   void integrate(const MapFrame& frame) override;
   // The ray-casting knob set decides Interpolate, Refine and Minmax; `settings` gives only
   // max_depth_m.
@@ -47,6 +48,7 @@ class OpenClMapBackend final : public MapBackend {
                RaycastResult& out) override;
   void integrate_and_cast(const MapFrame& frame, RaycastResult& out) override;
   void sync_to_host() override;
+  void sync_to_device() override { upload_map(); }
   // Uploads the host map whole (hash table and every allocated block), e.g. after
   // map().copy_from(...): parity tests and standalone kernel benchmarks start from one map.
   void upload_map();
