@@ -4,8 +4,8 @@
 #ifndef KF_FUSION_VOXEL_H
 #define KF_FUSION_VOXEL_H
 
-#include "knobfusion/backend/opencl/kernels/kernel_common.h"
 #include "knobfusion/backend/opencl/kernels/image_size.h"
+#include "knobfusion/backend/opencl/kernels/kernel_common.h"
 #include "knobfusion/shared/hashing.h"
 #include "knobfusion/shared/tsdf_update.h"
 

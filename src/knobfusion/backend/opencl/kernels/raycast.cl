@@ -11,8 +11,8 @@
  *   KF_RAY_VECTOR               (ours) 8 or 16 rays of a row per work-item, marched in lock
  *                               step as OpenCL vectors (raycast_vector.h); 1 a ray each
  * The march itself is shared/raycast.h's kf_cast_ray, the CPU backend's. */
-#include "knobfusion/backend/opencl/kernels/kernel_common.h"
 #include "knobfusion/backend/opencl/kernels/image_size.h"
+#include "knobfusion/backend/opencl/kernels/kernel_common.h"
 
 /* HashClcache / VoxelClcache = 0 on the FPGA: volatile loads get no compiler cache. */
 #if KF_FPGA && !KF_HASH_CLCACHE
