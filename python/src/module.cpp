@@ -160,8 +160,7 @@ nb::tuple mesh_arrays(const Mesh& m) {
 class PyDataset {
  public:
   PyDataset(const std::string& spec, bool half_resolution, bool color,
-            const std::string& intrinsics)
-      : spec_(spec) {
+            const std::string& intrinsics) {
     DatasetOptions options;
     options.half_resolution = half_resolution;
     options.load_color = color;
@@ -201,7 +200,6 @@ class PyDataset {
   }
 
  private:
-  std::string spec_;
   std::unique_ptr<Sequence> sequence_;
 };
 
