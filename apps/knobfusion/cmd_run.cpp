@@ -15,6 +15,7 @@
 #include "knobfusion/pipeline/open_input.hpp"
 #include "knobfusion/pipeline/run_outputs.hpp"
 #include "knobfusion/pipeline/run_report.hpp"
+#include "map_flags.hpp"
 #include "setting_flags.hpp"
 #include "simd_option.hpp"
 
@@ -35,19 +36,8 @@ struct RunCommand {
   int previews = 3;
   SettingFlags settings;
   std::string simd;
-  std::string save_map, load_map;
-  std::vector<double> initial_pose;  // tx ty tz qx qy qz qw (TUM order), with load_map
+  MapFlags map_file;
 };
-
-std::optional<Pose> initial_pose_of(const RunCommand& cmd) {
-  if (cmd.initial_pose.empty()) return std::nullopt;
-  const std::vector<double>& p = cmd.initial_pose;
-  const Eigen::Vector4d q(p[3], p[4], p[5], p[6]);
-  if (!q.allFinite() || std::abs(q.norm() - 1.0) > 1e-3)
-    throw Error(fmt::format("--initial-pose: the quaternion ({}, {}, {}, {}) is not of unit length",
-                            p[3], p[4], p[5], p[6]));
-  return pose_from_tum(p[0], p[1], p[2], p[3], p[4], p[5], p[6]);
-}
 
 void write_previews(const RunCommand& cmd, const FrameLog& log, const RgbdFrame* frame,
                     std::size_t total, std::size_t first) {
@@ -77,13 +67,12 @@ void execute(RunCommand& cmd) {
   DeviceRegistry devices;
   Pipeline pipeline(config, K, make_map_backend(config, devices, K.width, K.height),
                     make_icp_backend(config, devices, K.width, K.height));
-  if (!cmd.initial_pose.empty() && cmd.load_map.empty())
-    throw Error("--initial-pose is the pose to go on from a --load-map map");
-  if (!cmd.load_map.empty()) {
-    const MapFileState loaded = pipeline.load_map(cmd.load_map, initial_pose_of(cmd));
+  const std::optional<Pose> start_pose = cmd.map_file.start_pose();
+  if (!cmd.map_file.load_map.empty()) {
+    const MapFileState loaded = pipeline.load_map(cmd.map_file.load_map, start_pose);
     if (!cmd.quiet)
       fmt::print(stderr, "knobfusion: map {} loaded ({} blocks, saved after {} frames)\n",
-                 cmd.load_map, pipeline.map_backend().map().allocated_blocks(), loaded.frames);
+                 cmd.map_file.load_map, pipeline.map_backend().map().allocated_blocks(), loaded.frames);
   }
 
   RunOptions run;
@@ -100,7 +89,7 @@ void execute(RunCommand& cmd) {
                sequence->name(), K.width, K.height, config.backend.map);
   const RunSummary summary = run_sequence(pipeline, *sequence, run);
 
-  if (!cmd.save_map.empty()) pipeline.save_map(cmd.save_map);
+  if (!cmd.map_file.save_map.empty()) pipeline.save_map(cmd.map_file.save_map);
   RunDescription what{cmd.input, describe_backends(config, devices)};
   const nlohmann::json report = make_run_report(what, *sequence, pipeline, summary);
   write_run_outputs(cmd.out, pipeline, sequence->ground_truth(), report, &summary, cmd.outputs);
@@ -141,14 +130,7 @@ void add_run_command(CLI::App& app) {
                   "number of depth previews written to DIR/depth_previews")
       ->capture_default_str();
   sub->add_flag("--quiet,-q", cmd->quiet, "no progress bar");
-  sub->add_option("--save-map", cmd->save_map,
-                  "write the map (and the last pose) to this file at the end (docs/map_format.md)");
-  sub->add_option("--load-map", cmd->load_map,
-                  "start from a saved map, tracking from its last pose (or --initial-pose)")
-      ->check(CLI::ExistingFile);
-  sub->add_option("--initial-pose", cmd->initial_pose,
-                  "with --load-map: the pose to go on from, tx ty tz qx qy qz qw (TUM order)")
-      ->expected(7);
+  cmd->map_file.add_to(sub, "at the end");
   add_simd_option(sub, cmd->simd);
   cmd->settings.add_to(sub);
   sub->callback([cmd] { execute(*cmd); });

@@ -1,5 +1,6 @@
 // `knobfusion serve`: live dense SLAM for a depth stream over TCP (knobfusion protocol or the
-// paper's tablet protocol), with a browser viewer; SIGINT/SIGTERM write the run's outputs.
+// paper's tablet protocol), with a browser viewer; SIGINT/SIGTERM write the run's outputs and
+// the map.
 #include <fmt/format.h>
 #include <pthread.h>
 
@@ -10,6 +11,10 @@
 
 #include "commands.hpp"
 #include "knobfusion/server/server.hpp"
+#include "knobfusion/core/error.hpp"
+#include "knobfusion/map/map_file.hpp"
+#include "knobfusion/pipeline/run_outputs.hpp"
+#include "map_flags.hpp"
 #include "setting_flags.hpp"
 #include "simd_option.hpp"
 
@@ -22,6 +27,8 @@ struct ServeCommand {
   std::string ports_file;
   double max_payload_mb = 16;
   bool no_mesh = false;
+  bool no_save_map = false;
+  MapFlags map_file;
   SettingFlags settings;
   std::string simd;
 };
@@ -33,6 +40,20 @@ void execute(ServeCommand& cmd) {
   o.session.outputs.mesh = !cmd.no_mesh;
   o.limits.max_payload_bytes = static_cast<std::uint32_t>(cmd.max_payload_mb * (1 << 20));
   server::check_bind_policy(o);
+  prepare_output_dir(o.session.out_dir);  // a folder that cannot be made fails now, not at the end
+  o.session.initial_pose = cmd.map_file.start_pose();
+  o.session.load_map_path = cmd.map_file.load_map;
+  if (!o.session.load_map_path.empty()) {  // refused now, not when the first producer comes
+    const MapFileState saved = check_map_file(o.session.load_map_path, o.session.config.map);
+    fmt::print("knobfusion serve: going on from map {} (saved after {} frames)\n",
+               o.session.load_map_path, saved.frames);
+  }
+  if (cmd.no_save_map && !cmd.map_file.save_map.empty())
+    throw Error("--no-save-map and --save-map contradict each other");
+  o.session.save_map_path =
+      cmd.no_save_map                 ? ""
+      : cmd.map_file.save_map.empty() ? o.session.out_dir + "/map.kfmap"
+                                      : cmd.map_file.save_map;
 
   // Signals go to this thread only (sigwait below); every server thread inherits the mask.
   sigset_t signals;
@@ -103,6 +124,8 @@ void add_serve_command(CLI::App& app) {
       ->check(CLI::Range(0.01, 1024.0))
       ->capture_default_str();
   sub->add_flag("--no-mesh", cmd->no_mesh, "skip marching cubes at shutdown");
+  cmd->map_file.add_to(sub, "on shutdown and on a SAVE request (default: OUT/map.kfmap)");
+  sub->add_flag("--no-save-map", cmd->no_save_map, "write no map file");
   sub->add_flag("--mesh-ascii", o.session.outputs.mesh_ascii, "write the mesh as ASCII PLY");
   add_simd_option(sub, cmd->simd);
   cmd->settings.add_to(sub);

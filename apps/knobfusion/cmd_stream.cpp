@@ -50,6 +50,8 @@ void execute(StreamCommand& cmd) {
   r.image_compression =
       cmd.image_compress ? server::kfp::Compression::kZlib : server::kfp::Compression::kNone;
   r.progress = !cmd.quiet;
+  if (r.save_map && r.protocol != server::StreamProtocol::kKf)
+    throw Error("--save-map is a request of the kf protocol (the tablet protocol has none)");
   if (!r.depth_folder.empty() && r.protocol != server::StreamProtocol::kTablet)
     throw Error("--depth-folder is for --protocol tablet (the kf protocol sends the depth as is)");
   cmd.dataset.half_resolution = !cmd.full_resolution;
@@ -67,6 +69,13 @@ void execute(StreamCommand& cmd) {
       summary.wall_s);
   if (!summary.error.empty())
     throw Error(summary.error + " (the latency CSV has what was answered)");
+  if (r.save_map) {
+    if (!summary.saved) throw Error("stream: the server did not answer the SAVE request");
+    if (!summary.saved->ok) throw Error("stream: the server did not save its map: " +
+                                        summary.saved->detail);
+    fmt::print("stream: the server saved its map to {} ({} bytes, {} frames)\n",
+               summary.saved->detail, summary.saved->file_bytes, summary.saved->frames);
+  }
 }
 
 }  // namespace
@@ -107,6 +116,8 @@ void add_stream_command(CLI::App& app) {
   sub->add_option("--latency-csv", cmd->latency_csv, "write one line per frame to this CSV");
   sub->add_flag("--full-resolution", cmd->full_resolution, "keep 640x480 input");
   sub->add_option("--intrinsics", cmd->dataset.intrinsics_preset, "TUM intrinsics preset");
+  sub->add_flag("--save-map", cmd->replay.save_map,
+                "kf: ask the server to save its map after the last frame (serve --save-map)");
   sub->add_flag("--quiet,-q", cmd->quiet, "no progress bar");
   sub->callback([cmd] { execute(*cmd); });
 }

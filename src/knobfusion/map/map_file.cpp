@@ -244,14 +244,27 @@ void save_map(const std::string& path, const TsdfMap& map, const MapFileState& s
   }
 }
 
-MapFileState load_map(const std::string& path, TsdfMap& map) {
-  const std::vector<unsigned char> bytes = read_all(path);
+namespace {
+
+// A map file read whole and checked against a map configuration; the pointers are into bytes.
+struct ValidMapFile {
+  std::vector<unsigned char> bytes;
+  Header header;
+  const kf_hash_entry* entries = nullptr;
+  const unsigned char* pool = nullptr;
+  const std::int32_t* visible = nullptr;
+};
+
+ValidMapFile read_valid(const std::string& path, const MapConfig& config) {
+  ValidMapFile file;
+  file.bytes = read_all(path);
+  const std::vector<unsigned char>& bytes = file.bytes;
   if (bytes.size() < sizeof(kMagic) || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
     throw InputError(path, "not a knobfusion map file (no KFMAP signature)");
   if (bytes.size() < kHeaderBytes + sizeof(std::uint32_t))
     throw InputError(path,
                      fmt::format("truncated: {} bytes, shorter than the header", bytes.size()));
-  const Header h = parse_header(bytes);
+  const Header h = file.header = parse_header(bytes);
   if (h.version > kMapFileVersion)
     throw InputError(path, fmt::format("map file version {} is newer than this build reads ({})",
                                        h.version, kMapFileVersion));
@@ -277,17 +290,17 @@ MapFileState load_map(const std::string& path, TsdfMap& map) {
   if (stored != computed)
     throw InputError(
         path, fmt::format("corrupt: checksum {:08x}, the contents give {:08x}", stored, computed));
-  check_configuration(path, h, map.config());
-  const auto* entries = reinterpret_cast<const kf_hash_entry*>(bytes.data() + kHeaderBytes);
-  const unsigned char* pool = bytes.data() + kHeaderBytes + entry_count(h) * sizeof(kf_hash_entry);
-  const auto* visible =
-      reinterpret_cast<const std::int32_t*>(pool + pool_bytes(h) * (h.with_color ? 2 : 1));
-  check_contents(path, h, entries, visible);
+  check_configuration(path, h, config);
+  file.entries = reinterpret_cast<const kf_hash_entry*>(bytes.data() + kHeaderBytes);
+  file.pool = bytes.data() + kHeaderBytes + entry_count(h) * sizeof(kf_hash_entry);
+  file.visible =
+      reinterpret_cast<const std::int32_t*>(file.pool + pool_bytes(h) * (h.with_color ? 2 : 1));
+  check_contents(path, h, file.entries, file.visible);
+  return file;
+}
 
-  map.restore(std::vector<kf_hash_entry>(entries, entries + entry_count(h)),
-              reinterpret_cast<const kf_voxel*>(pool),
-              h.with_color ? reinterpret_cast<const kf_voxel_rgb*>(pool + pool_bytes(h)) : nullptr,
-              h.allocated_blocks, h.used_excess);
+MapFileState state_of(const ValidMapFile& file) {
+  const Header& h = file.header;
   MapFileState state;
   for (int r = 0; r < 4; ++r)
     for (int col = 0; col < 4; ++col) state.T_W_C.matrix()(r, col) = h.T_W_C[r * 4 + col];
@@ -295,8 +308,26 @@ MapFileState load_map(const std::string& path, TsdfMap& map) {
   state.frames = h.frames;
   state.visible_slots.resize(static_cast<std::size_t>(h.visible_count));
   if (h.visible_count > 0)
-    std::memcpy(state.visible_slots.data(), visible, state.visible_slots.size() * sizeof(int));
+    std::memcpy(state.visible_slots.data(), file.visible,
+                state.visible_slots.size() * sizeof(int));
   return state;
+}
+
+}  // namespace
+
+MapFileState load_map(const std::string& path, TsdfMap& map) {
+  const ValidMapFile file = read_valid(path, map.config());
+  const Header& h = file.header;
+  map.restore(std::vector<kf_hash_entry>(file.entries, file.entries + entry_count(h)),
+              reinterpret_cast<const kf_voxel*>(file.pool),
+              h.with_color ? reinterpret_cast<const kf_voxel_rgb*>(file.pool + pool_bytes(h))
+                           : nullptr,
+              h.allocated_blocks, h.used_excess);
+  return state_of(file);
+}
+
+MapFileState check_map_file(const std::string& path, const MapConfig& config) {
+  return state_of(read_valid(path, config));
 }
 
 }  // namespace kf

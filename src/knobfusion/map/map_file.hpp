@@ -31,4 +31,8 @@ void save_map(const std::string& path, const TsdfMap& map, const MapFileState& s
 // untouched unless the whole file was valid.
 MapFileState load_map(const std::string& path, TsdfMap& map);
 
+// Every check of load_map against a map of configuration `config`, without loading it (a
+// server refuses a bad --load-map at start, before its map exists). Returns the saved state.
+MapFileState check_map_file(const std::string& path, const MapConfig& config);
+
 }  // namespace kf

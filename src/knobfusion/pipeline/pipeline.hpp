@@ -43,6 +43,8 @@ class Pipeline {
   const StageTimings& timings() const { return timings_; }
   const RaycastResult& last_raycast() const { return raycast_; }
   bool has_model() const { return has_model_; }
+  // Frames processed, those of a loaded map included.
+  std::uint64_t frames_processed() const { return frames_; }
   MapBackend& map_backend() { return *map_; }
   IcpBackend& icp_backend() { return *icp_backend_; }
   // The mesh of the map (downloads device voxels first).

@@ -1,6 +1,8 @@
 // One knobfusion-protocol producer: HELLO, then FRAMEs answered by RESULTs, then BYE.
 #include <fmt/format.h>
 
+#include <atomic>
+#include <limits>
 #include <thread>
 #include <variant>
 
@@ -53,44 +55,64 @@ void send_error_now(const Socket& s, const Failure& f, double timeout_s) {
   write_all(s, encode_error({f.code, f.reason}), timeout_s);
 }
 
-// Encodes and sends replies until the outbox closes; on a failure shuts the socket down so the
-// reader wakes up.
-void writer_loop(const Socket& s, KfOutbox& outbox, const Hello& hello, ServerContext& ctx,
-                 std::string& failure) {
+// What the writer thread reports to its connection (failure is read after the join).
+struct WriterState {
+  std::atomic<bool> done{false};
+  std::atomic<bool> give_up{false};  // set by the connection when the last replies time out
+  std::string failure;
+};
+
+Bytes encode_reply(const ProcessedFrame& f, const Hello& hello) {
+  Result r;
+  r.status = f.dropped                            ? FrameStatus::kDropped
+             : f.result.fused                     ? FrameStatus::kFused
+             : !f.result.tracking.failure.empty() ? FrameStatus::kTrackingFailed
+                                                  : FrameStatus::kSkipped;
+  r.tracked = f.result.tracked;
+  r.process_ms = static_cast<float>(f.process_ms);
+  r.queue_ms = static_cast<float>(f.queue_ms);
+  r.T_W_C = f.result.T_W_C;
+  const bool send_image = f.image && hello.reply_image == ImageFormat::kRgba8;
+  ByteSpan image;
+  if (send_image) {
+    r.width = f.image->width(), r.height = f.image->height();
+    image = ByteSpan(reinterpret_cast<const std::uint8_t*>(f.image->data()), f.image->size() * 4);
+  }
+  return encode_result(f.sequence, r, image, hello.reply_compression);
+}
+
+// Encodes and sends replies until the outbox closes. While the producer is connected a write
+// waits as long as the client takes to read (the outbox drops results meanwhile, so the
+// producer's frames are never held up); a failed write shuts the socket down so the reader
+// wakes up.
+void writer_loop(const Socket& s, KfOutbox& outbox, const Hello& hello, WriterState& state) {
+  constexpr double kWaitForever = std::numeric_limits<double>::infinity();
   while (std::optional<KfOutbox::Item> item = outbox.next()) {
-    Bytes message;
-    if (item->frame) {
-      const ProcessedFrame& f = *item->frame;
-      Result r;
-      r.status = f.dropped                            ? FrameStatus::kDropped
-                 : f.result.fused                     ? FrameStatus::kFused
-                 : !f.result.tracking.failure.empty() ? FrameStatus::kTrackingFailed
-                                                      : FrameStatus::kSkipped;
-      r.tracked = f.result.tracked;
-      r.process_ms = static_cast<float>(f.process_ms);
-      r.queue_ms = static_cast<float>(f.queue_ms);
-      r.T_W_C = f.result.T_W_C;
-      const bool send_image = f.image && hello.reply_image == ImageFormat::kRgba8;
-      ByteSpan image;
-      if (send_image) {
-        r.width = f.image->width(), r.height = f.image->height();
-        image =
-            ByteSpan(reinterpret_cast<const std::uint8_t*>(f.image->data()), f.image->size() * 4);
-      }
-      message = encode_result(f.sequence, r, image, hello.reply_compression);
-    } else {
-      message = std::move(item->raw);
-    }
-    const IoStatus st = write_all(s, message, ctx.options.write_timeout_s);
+    const Bytes message = item->frame ? encode_reply(*item->frame, hello) : std::move(item->raw);
+    const IoStatus st = write_all(s, message, kWaitForever, &state.give_up);
     if (st != IoStatus::kOk) {
-      failure = fmt::format("sending a reply: {}", to_string(st));
+      state.failure = st == IoStatus::kStopped ? "client did not read its last replies"
+                                               : fmt::format("sending a reply: {}", to_string(st));
+      s.shutdown_both();
       break;
     }
   }
-  if (failure.empty() && outbox.overflowed())
-    failure = fmt::format("client is not reading its results ({} replies waiting)",
-                          KfOutbox::kMaxPending);
-  if (!failure.empty()) s.shutdown_both();
+  state.done = true;
+}
+
+Saved save_map_for(ServerContext& ctx) {
+  try {
+    const SavedMap saved = ctx.session.save_map();
+    return {true, saved.file_bytes, saved.frames, saved.path};
+  } catch (const std::exception& e) {
+    return {false, 0, 0, e.what()};
+  }
+}
+
+// Waits until the worker has answered every frame this connection submitted (processed or
+// dropped: the outbox takes them without blocking, so this always ends).
+void wait_answered(const KfOutbox& outbox, std::size_t submitted) {
+  while (outbox.delivered() < submitted) std::this_thread::sleep_for(std::chrono::milliseconds(2));
 }
 
 }  // namespace
@@ -133,8 +155,8 @@ void serve_kf_connection(Socket socket, ServerContext& ctx) {
   log_event("{}: producer '{}' connected, camera {}", peer, hello->client_name, K.to_string());
 
   auto outbox = std::make_shared<KfOutbox>();
-  std::string write_failure;
-  std::thread writer([&] { writer_loop(socket, *outbox, hello.value(), ctx, write_failure); });
+  WriterState writer_state;
+  std::thread writer([&] { writer_loop(socket, *outbox, hello.value(), writer_state); });
   std::optional<std::uint64_t> last_sequence;
   std::size_t submitted = 0;
   Failure failure;
@@ -149,6 +171,9 @@ void serve_kf_connection(Socket socket, ServerContext& ctx) {
     Message& m = std::get<Message>(next);
     if (m.header.type == MessageType::kBye) {
       bye = true;
+    } else if (m.header.type == MessageType::kSave) {
+      wait_answered(*outbox, submitted);  // the map holds every frame sent before the SAVE
+      outbox->push_raw(encode_saved(m.header.sequence, save_map_for(ctx)));
     } else if (m.header.type != MessageType::kFrame) {
       failure = {kErrorMalformed, fmt::format("unexpected {} message", to_string(m.header.type))};
       break;
@@ -174,14 +199,23 @@ void serve_kf_connection(Socket socket, ServerContext& ctx) {
     }
   }
   // Every frame this client sent is answered before the connection closes (nothing lost).
-  while (outbox->delivered() < submitted && write_failure.empty() && !outbox->overflowed())
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  wait_answered(*outbox, submitted);
   if (bye) outbox->push_raw(encode_bye());
   if (failure.code != 0) outbox->push_raw(encode_error({failure.code, failure.reason}));
   if (ctx.stopping && !bye) outbox->push_raw(encode_error({kErrorShutdown, "server stopping"}));
   outbox->close();
+  // The last replies get write_timeout_s to go out; a client not reading by then is cut off.
+  const auto deadline = Clock::now() + std::chrono::duration<double>(ctx.options.write_timeout_s);
+  while (!writer_state.done && Clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  writer_state.give_up = true;
   writer.join();
+  ctx.results_dropped(outbox->results_dropped());
   ctx.session.release_producer();
+  if (outbox->results_dropped() > 0)
+    log_event("{}: {} of {} results dropped unsent (the client did not read them in time)", peer,
+              outbox->results_dropped(), submitted);
+  const std::string& write_failure = writer_state.failure;
   const std::string reason = !write_failure.empty() ? write_failure : failure.reason;
   if (failure.code != 0 || !write_failure.empty() || (!bye && !ctx.stopping)) {
     ctx.client_dropped(peer, fmt::format("{} (after {} frames)", reason, submitted));

@@ -33,6 +33,8 @@ enum class MessageType : std::uint16_t {
   kResult = 4,    // server -> client: outcome of one frame, pose, rendered view
   kBye = 5,       // client -> server: end of stream; server answers kBye after the last result
   kError = 6,     // server -> client: why the connection is being closed
+  kSave = 7,      // client -> server: write the map now (after the frames sent before it)
+  kSaved = 8,     // server -> client: the answer to kSave, same sequence
 };
 enum class DepthFormat : std::uint8_t { kUint16 = 1, kFloat32 = 2 };
 enum class Compression : std::uint8_t { kNone = 0, kZlib = 1 };
@@ -96,6 +98,14 @@ struct ErrorMessage {
   std::string message;
 };
 
+// The answer to a SAVE: the file written, or why not (the connection stays open either way).
+struct Saved {
+  bool ok = false;
+  std::uint64_t file_bytes = 0;
+  std::uint64_t frames = 0;  // frames fused into the saved map
+  std::string detail;        // the server's path of the file, or why it was not written
+};
+
 // Error codes of kError.
 enum ErrorCode : std::uint16_t {
   kErrorMalformed = 1,
@@ -124,6 +134,7 @@ Parsed<RgbdFrame> parse_frame(ByteSpan payload, const PinholeIntrinsics& K, std:
                               const Limits& limits);
 Parsed<Result> parse_result(ByteSpan payload, const Limits& limits);
 Parsed<ErrorMessage> parse_error(ByteSpan payload);
+Parsed<Saved> parse_saved(ByteSpan payload);
 // Frame counters must increase strictly within a connection.
 bool sequence_in_order(const std::optional<std::uint64_t>& previous, std::uint64_t next);
 
@@ -136,6 +147,9 @@ Bytes encode_result(std::uint64_t sequence, const Result& result, ByteSpan image
                     Compression image_compression);
 Bytes encode_error(const ErrorMessage& error);
 Bytes encode_bye();
+// `request` is the client's number for the request, echoed as the SAVED's sequence.
+Bytes encode_save(std::uint64_t request);
+Bytes encode_saved(std::uint64_t request, const Saved& saved);
 
 const char* to_string(MessageType type);
 const char* to_string(FrameStatus status);

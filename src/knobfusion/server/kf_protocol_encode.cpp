@@ -150,6 +150,20 @@ Bytes encode_bye() {
   return with_header(MessageType::kBye, 0, {});
 }
 
+Bytes encode_save(std::uint64_t request) {
+  return with_header(MessageType::kSave, request, {});
+}
+
+Bytes encode_saved(std::uint64_t request, const Saved& saved) {
+  Bytes payload;
+  ByteWriter w(payload);
+  w.u8(saved.ok ? 1 : 0);
+  w.u64(saved.file_bytes);
+  w.u64(saved.frames);
+  write_string(w, saved.detail, kMaxErrorBytes);
+  return with_header(MessageType::kSaved, request, payload);
+}
+
 const char* to_string(MessageType type) {
   switch (type) {
     case MessageType::kHello:
@@ -164,6 +178,10 @@ const char* to_string(MessageType type) {
       return "BYE";
     case MessageType::kError:
       return "ERROR";
+    case MessageType::kSave:
+      return "SAVE";
+    case MessageType::kSaved:
+      return "SAVED";
   }
   return "?";
 }

@@ -70,7 +70,7 @@ Parsed<Header> parse_header(ByteSpan bytes, std::uint32_t max_payload) {
     return fail<Header>(
         fmt::format("header: protocol version {}, this server speaks {}", version, kVersion));
   if (type < static_cast<std::uint16_t>(MessageType::kHello) ||
-      type > static_cast<std::uint16_t>(MessageType::kError))
+      type > static_cast<std::uint16_t>(MessageType::kSaved))
     return fail<Header>(fmt::format("header: unknown message type {}", type));
   if (reserved != 0) return fail<Header>("header: reserved field is not zero");
   if (size > max_payload)
@@ -222,6 +222,17 @@ Parsed<ErrorMessage> parse_error(ByteSpan payload) {
   if (!r.u16(e.code) || !read_string(r, kMaxErrorBytes, e.message) || r.remaining() != 0)
     return fail<ErrorMessage>("error message: malformed");
   return e;
+}
+
+Parsed<Saved> parse_saved(ByteSpan payload) {
+  ByteReader r(payload);
+  Saved s;
+  std::uint8_t ok;
+  if (!r.u8(ok) || ok > 1 || !r.u64(s.file_bytes) || !r.u64(s.frames) ||
+      !read_string(r, kMaxErrorBytes, s.detail) || r.remaining() != 0)
+    return fail<Saved>("saved message: malformed");
+  s.ok = ok == 1;
+  return s;
 }
 
 bool sequence_in_order(const std::optional<std::uint64_t>& previous, std::uint64_t next) {

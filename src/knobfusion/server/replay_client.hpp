@@ -5,6 +5,7 @@
 // and the complete UDP image).
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@ struct ReplayOptions {
   std::uint16_t udp_port = 4531;  // tablet: where this client receives the images (0: ignore them)
   double result_timeout_s = 30;
   std::string depth_folder;  // tablet: also write the depth maps the server will see
+  bool save_map = false;     // kf: ask the server to save its map after the last frame
   bool progress = true;
 };
 
@@ -52,6 +54,7 @@ struct ReplaySummary {
   double wall_s = 0;
   double median_ms = 0, p95_ms = 0;  // over the frames that were answered
   std::string error;  // why the stream ended early (server error, connection lost), or empty
+  std::optional<kfp::Saved> saved;  // the server's answer to save_map
 };
 
 // Throw kf::Error when the server cannot be reached or refuses the stream; a stream that ends

@@ -1,6 +1,7 @@
 // The replay client over the knobfusion protocol.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <mutex>
 #include <thread>
 
@@ -136,6 +137,7 @@ ReplaySummary replay_kf(const Sequence& sequence, const ReplayOptions& o) {
           progress.update(i - first + 1);
         }
       }
+      if (o.save_map) send(s, encode_save(1));
       send(s, encode_bye());
     } catch (const Error& e) {
       sender_error = e.what();
@@ -143,17 +145,29 @@ ReplaySummary replay_kf(const Sequence& sequence, const ReplayOptions& o) {
     }
   };
 
+  // SAVE may take a while on the server (the whole map is written): wait long enough.
+  const double last_timeout_s = o.save_map ? std::max(o.result_timeout_s, 120.0) : o.result_timeout_s;
+  auto keep_saved = [&](const Message& m) {
+    if (m.header.type != MessageType::kSaved) return;
+    Parsed<Saved> saved = parse_saved(m.payload);
+    if (!saved) throw Error("stream: bad SAVED reply: " + saved.error());
+    summary.saved = saved.value();
+  };
   if (!o.real_rate) {
     send_all(true);
     if (sender_error.empty())
-      while (read_message(s, o.result_timeout_s).header.type != MessageType::kBye) {
+      while (true) {
+        const Message m = read_message(s, last_timeout_s);
+        if (m.header.type == MessageType::kBye) break;
+        keep_saved(m);
       }
   } else {
     std::thread sender([&] { send_all(false); });
     try {
       while (true) {
-        const Message m = read_message(s, o.result_timeout_s);
+        const Message m = read_message(s, o.save_map ? last_timeout_s : o.result_timeout_s);
         if (m.header.type == MessageType::kBye) break;
+        keep_saved(m);
         if (m.header.type == MessageType::kResult && recorder.result(m, clock.elapsed_ms(), limits))
           progress.update(summary.results);
       }

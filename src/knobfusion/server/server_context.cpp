@@ -26,6 +26,7 @@ nlohmann::json ServerContext::stats() const {
   return {
       {"connections_accepted", accepted_.load()},
       {"clients_dropped", dropped_.load()},
+      {"results_dropped_unread", results_dropped_.load()},
       {"recent_drop_reasons", std::vector<std::string>(recent_drops_.begin(), recent_drops_.end())},
       {"viewers", hub.stats()}};
 }

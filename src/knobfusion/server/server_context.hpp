@@ -27,7 +27,7 @@ struct ServerOptions {
   std::uint64_t tablet_max_bytes = 12ull * 1280 * 720;  // one Tango point cloud at most
   double hello_timeout_s = 10;
   double client_timeout_s = 30;  // a producer silent this long is dropped
-  double write_timeout_s = 10;   // a client that does not read for this long is dropped
+  double write_timeout_s = 10;   // a viewer not reading this long, or a producer's last replies
   int max_connections = 16;      // producer-port connections at once (including refused ones)
   int max_viewers = 32;
   SessionOptions session;
@@ -48,10 +48,12 @@ class ServerContext {
   // Logs "<peer>: dropped: <reason>" and keeps the reason for the report.
   void client_dropped(const std::string& peer, const std::string& reason);
   void client_accepted() { ++accepted_; }
+  // Results a producer did not read in time (dropped from its outbox, never sent).
+  void results_dropped(std::size_t n) { results_dropped_ += n; }
   nlohmann::json stats() const;
 
  private:
-  std::atomic<std::uint64_t> accepted_{0}, dropped_{0};
+  std::atomic<std::uint64_t> accepted_{0}, dropped_{0}, results_dropped_{0};
   mutable std::mutex mutex_;
   std::deque<std::string> recent_drops_;
 };

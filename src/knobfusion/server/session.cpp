@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
+#include <filesystem>
 #include <fstream>
 
 #include "knobfusion/core/error.hpp"
@@ -47,7 +48,15 @@ std::optional<std::string> Session::acquire_producer(const PinholeIntrinsics& K,
       pipeline_ = std::make_unique<Pipeline>(
           options_.config, K, make_map_backend(options_.config, devices_, K.width, K.height),
           make_icp_backend(options_.config, devices_, K.width, K.height));
+      if (!options_.load_map_path.empty()) {
+        const MapFileState loaded =
+            pipeline_->load_map(options_.load_map_path, options_.initial_pose);
+        log_event("session: map {} loaded ({} blocks, saved after {} frames)",
+                  options_.load_map_path, pipeline_->map_backend().map().allocated_blocks(),
+                  loaded.frames);
+      }
     } catch (const std::exception& e) {
+      pipeline_.reset();
       return fmt::format("cannot start the map: {}", e.what());
     }
     K_ = K;
@@ -110,6 +119,7 @@ void Session::worker_loop() {
 }
 
 void Session::process(QueuedFrame& item) {
+  const std::lock_guard<std::mutex> lock(pipeline_mutex_);
   ProcessedFrame done;
   done.sequence = item.sequence;
   const Clock::time_point start = Clock::now();
@@ -169,6 +179,24 @@ nlohmann::json Session::viewer_status(const ProcessedFrame& done, const std::str
           {"pool_blocks", map.config().num_blocks}};
 }
 
+SavedMap Session::save_map() {
+  const std::lock_guard<std::mutex> lock(pipeline_mutex_);
+  return save_map_locked();
+}
+
+SavedMap Session::save_map_locked() {
+  if (options_.save_map_path.empty()) throw Error("the server was started without a map file");
+  if (!pipeline_) throw Error("no map yet: no producer has connected");
+  const std::filesystem::path folder = std::filesystem::path(options_.save_map_path).parent_path();
+  if (!folder.empty()) prepare_output_dir(folder.string());
+  pipeline_->save_map(options_.save_map_path);
+  SavedMap saved{options_.save_map_path, std::filesystem::file_size(options_.save_map_path),
+                 pipeline_->frames_processed()};
+  log_event("session: map saved to {} ({} bytes, {} frames)", saved.path, saved.file_bytes,
+            saved.frames);
+  return saved;
+}
+
 std::string Session::finish(const nlohmann::json& server_stats) {
   {
     const std::lock_guard<std::mutex> lock(producer_mutex_);
@@ -195,6 +223,17 @@ std::string Session::finish(const nlohmann::json& server_stats) {
   const FedFrames sequence("stream", K_, summary_.frames);
   RunDescription what{"stream", describe_backends(options_.config, devices_)};
   nlohmann::json report = make_run_report(what, sequence, *pipeline_, summary_);
+  if (!options_.save_map_path.empty()) {
+    try {
+      const SavedMap saved = save_map_locked();
+      report["map_file"] = {{"path", saved.path},
+                            {"bytes", saved.file_bytes},
+                            {"frames", saved.frames}};
+    } catch (const std::exception& e) {  // the other outputs are still written
+      log_event("session: the map was not saved: {}", e.what());
+      report["map_file"] = {{"path", options_.save_map_path}, {"error", e.what()}};
+    }
+  }
   report["server"] = server;
   write_run_outputs(options_.out_dir, *pipeline_, nullptr, report, &summary_, options_.outputs);
   return options_.out_dir;

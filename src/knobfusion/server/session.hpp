@@ -28,6 +28,16 @@ struct SessionOptions {
   std::size_t queue_capacity = 2;
   std::string out_dir = "out/serve";
   OutputOptions outputs;
+  std::string save_map_path;  // written on finish() and on save requests; empty: never
+  std::string load_map_path;  // the map the session starts from; empty: an empty map
+  std::optional<Pose> initial_pose;  // with load_map_path; else the map's last pose
+};
+
+// A map written by Session::save_map.
+struct SavedMap {
+  std::string path;
+  std::uintmax_t file_bytes = 0;
+  std::uint64_t frames = 0;  // frames fused into the map, those of a loaded map included
 };
 
 // What the worker hands back for each submitted frame (processed or dropped).
@@ -76,7 +86,12 @@ class Session {
   void submit(QueuedFrame frame);
   // Waits until every submitted frame has been processed or dropped.
   void drain();
-  // Stops the worker after draining and writes the outputs (idempotent). Returns the folder.
+  // Writes the map to options().save_map_path after the frames submitted so far are processed
+  // (the caller waits for them). Throws kf::Error when there is no map yet, no path, or the
+  // write fails (the previous file under that name is then intact).
+  SavedMap save_map();
+  // Stops the worker after draining and writes the outputs and the map (idempotent). Returns
+  // the folder.
   std::string finish(const nlohmann::json& server_stats);
 
   std::size_t frames_processed() const { return processed_.load(); }
@@ -86,12 +101,14 @@ class Session {
  private:
   void worker_loop();
   void process(QueuedFrame& item);
+  SavedMap save_map_locked();
   nlohmann::json viewer_status(const ProcessedFrame& done, const std::string& status);
 
   SessionOptions options_;
   DeviceRegistry devices_;  // the OpenCL devices of the session's backends
   ViewerHub& hub_;
   BoundedQueue<QueuedFrame> queue_;
+  std::mutex pipeline_mutex_;  // the worker's frames against save_map()
   std::unique_ptr<Pipeline> pipeline_;  // built by the first producer
   PinholeIntrinsics K_;
   std::mutex producer_mutex_;

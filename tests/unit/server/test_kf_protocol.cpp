@@ -222,6 +222,33 @@ TEST(KfProtocol, ErrorAndAckRoundTrip) {
   EXPECT_EQ(a->server_name, "srv");
 }
 
+TEST(KfProtocol, SaveAndSavedRoundTrip) {
+  const Bytes save = encode_save(7);
+  Parsed<Header> h = parse_header(ByteSpan(save.data(), kHeaderSize), 0);
+  ASSERT_TRUE(h) << h.error();
+  EXPECT_EQ(h->type, MessageType::kSave);
+  EXPECT_EQ(h->sequence, 7u);
+  EXPECT_EQ(h->payload_size, 0u);
+
+  const Bytes saved = encode_saved(7, {true, 123456789012ull, 400, "out/serve/map.kfmap"});
+  Parsed<Saved> s = parse_saved(payload_of(saved));
+  ASSERT_TRUE(s) << s.error();
+  EXPECT_TRUE(s->ok);
+  EXPECT_EQ(s->file_bytes, 123456789012ull);
+  EXPECT_EQ(s->frames, 400u);
+  EXPECT_EQ(s->detail, "out/serve/map.kfmap");
+  Parsed<Saved> failed = parse_saved(payload_of(encode_saved(8, {false, 0, 0, "disk full"})));
+  ASSERT_TRUE(failed);
+  EXPECT_FALSE(failed->ok);
+  EXPECT_EQ(failed->detail, "disk full");
+
+  const ByteSpan payload = payload_of(saved);
+  EXPECT_FALSE(parse_saved(payload.first(payload.size() - 1)));
+  Bytes bad_flag(payload.begin(), payload.end());
+  bad_flag[0] = 2;
+  EXPECT_FALSE(parse_saved(bad_flag));
+}
+
 TEST(KfProtocol, SequenceMustIncrease) {
   EXPECT_TRUE(sequence_in_order(std::nullopt, 0));
   EXPECT_TRUE(sequence_in_order(3, 4));

@@ -1,9 +1,12 @@
 // Small parts of the server: the drop-oldest queue, endpoints, base64, the embedded viewer.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "knobfusion/server/base64.hpp"
 #include "knobfusion/server/bounded_queue.hpp"
 #include "knobfusion/server/http_viewer.hpp"
+#include "knobfusion/server/kf_outbox.hpp"
 #include "knobfusion/server/socket.hpp"
 
 namespace kf::server {
@@ -20,6 +23,41 @@ TEST(BoundedQueue, DropsTheOldestWhenFull) {
   EXPECT_EQ(q.pop(std::chrono::milliseconds(1)).value(), 2);
   EXPECT_EQ(q.pop(std::chrono::milliseconds(1)).value(), 3);
   EXPECT_FALSE(q.pop(std::chrono::milliseconds(1)));
+}
+
+TEST(KfOutbox, DropsTheOldestResultsButNeverTheOtherReplies) {
+  KfOutbox outbox;
+  const auto image = std::make_shared<const RgbaImage>(4, 3);
+  outbox.push_raw(Bytes{1, 2, 3});
+  constexpr std::size_t kSent = KfOutbox::kMaxResults + 10;
+  for (std::size_t i = 0; i < kSent; ++i) {
+    ProcessedFrame f;
+    f.sequence = i;
+    f.image = image;
+    outbox.deliver(f);
+  }
+  outbox.push_raw(Bytes{4});
+  outbox.close();
+  EXPECT_EQ(outbox.delivered(), kSent);
+  EXPECT_EQ(outbox.results_dropped(), 10u);
+  std::vector<std::uint64_t> sequences;
+  std::size_t raw = 0, images = 0;
+  while (std::optional<KfOutbox::Item> item = outbox.next()) {
+    if (!item->frame) {
+      ++raw;
+      continue;
+    }
+    sequences.push_back(item->frame->sequence);
+    if (item->frame->image) ++images;
+  }
+  EXPECT_EQ(raw, 2u);
+  ASSERT_EQ(sequences.size(), KfOutbox::kMaxResults);
+  EXPECT_EQ(sequences.front(), 10u);  // the oldest ten went
+  EXPECT_EQ(sequences.back(), kSent - 1);
+  EXPECT_TRUE(std::is_sorted(sequences.begin(), sequences.end()));
+  // At most kMaxImages images wait at once; the other results went without theirs.
+  EXPECT_LE(images, KfOutbox::kMaxImages);
+  EXPECT_GE(outbox.images_omitted(), kSent - KfOutbox::kMaxResults);
 }
 
 TEST(Endpoint, ParsesHostAndPort) {

@@ -2,6 +2,8 @@
 // client that disconnects mid-frame, a second producer, a wrong token. Each such client is
 // dropped; the map is kept and the next good client is served.
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 
 #include <thread>
 
@@ -213,6 +215,55 @@ TEST_F(ServerRobustness, AFullQueueDropsFramesButAnswersEveryOne) {
   EXPECT_GT(dropped, 0);
   EXPECT_EQ(server_->session().frames_dropped(), static_cast<std::size_t>(dropped));
   EXPECT_EQ(server_->session().frames_processed() + dropped, static_cast<std::size_t>(kFrames));
+}
+
+TEST_F(ServerRobustness, AProducerThatDoesNotReadIsStillFusedAndItsResultsCounted) {
+  ServerOptions o = small_server_options(dir_.file("unread_out"));
+  o.session.queue_capacity = 64;
+  start(o);
+  const auto sequence = small_sequence();
+  // A small receive window (set before connecting, so that it is the one advertised): the
+  // server's writes block after a few results.
+  Socket s(::socket(AF_INET, SOCK_STREAM, 0));
+  const int window = 16384;
+  ASSERT_EQ(setsockopt(s.fd(), SOL_SOCKET, SO_RCVBUF, &window, sizeof window), 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(kf_port());
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(s.fd(), reinterpret_cast<const sockaddr*>(&to), sizeof to), 0);
+  send_bytes(s, encode_hello(hello_for(sequence->intrinsics())));
+  ASSERT_TRUE(read_reply(s));
+  RgbdFrame frame = sequence->load(0);
+  constexpr std::size_t kFrames = 400;
+  for (std::size_t i = 0; i < kFrames; ++i) {  // every frame sent, not one answer read
+    frame.timestamp_s = 0.01 * static_cast<double>(i);
+    send_bytes(s, encode_frame(frame, i, {}));
+  }
+  // The session went on: every frame reached the worker while the client read nothing.
+  for (int i = 0; i < 1000 && server_->session().frames_processed() +
+                                      server_->session().frames_dropped() < kFrames;
+       ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(server_->session().frames_processed() + server_->session().frames_dropped(), kFrames);
+  send_bytes(s, encode_bye());
+  std::size_t results = 0;
+  bool bye = false;
+  while (auto reply = read_reply(s)) {
+    if (reply->first.type == MessageType::kBye) {
+      bye = true;
+      break;
+    }
+    ASSERT_EQ(reply->first.type, MessageType::kResult);
+    ++results;
+  }
+  EXPECT_TRUE(bye) << "the connection was closed instead of finished";
+  EXPECT_LT(results, kFrames);
+  wait_for_free_producer_slot();
+  const nlohmann::json stats = server_->context().stats();
+  EXPECT_EQ(stats["clients_dropped"].get<int>(), 0) << stats.dump();
+  EXPECT_EQ(results + stats["results_dropped_unread"].get<std::size_t>(), kFrames)
+      << "every frame is answered or counted";
 }
 
 }  // namespace
