@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "camera_flags.hpp"
 #include "commands.hpp"
 #include "knobfusion/core/error.hpp"
 #include "knobfusion/core/pose.hpp"
@@ -121,9 +122,7 @@ void add_run_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--full-resolution", cmd->full_resolution,
                 "keep 640x480 input (default: halve to 320x240 as the paper)");
-  sub->add_option("--intrinsics", cmd->dataset.intrinsics_preset,
-                  "TUM intrinsics preset: ros-default, freiburg1, freiburg2, freiburg3, auto "
-                  "(default: the folder type's own)");
+  add_camera_options(sub, cmd->dataset);
   sub->add_flag("--no-mesh", cmd->no_mesh, "skip marching cubes at the end");
   sub->add_flag("--mesh-ascii", cmd->outputs.mesh_ascii, "write the mesh as ASCII PLY");
   sub->add_option("--previews", cmd->previews,

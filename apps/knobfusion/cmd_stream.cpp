@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "camera_flags.hpp"
 #include "commands.hpp"
 #include "knobfusion/core/error.hpp"
 #include "knobfusion/pipeline/open_input.hpp"
@@ -115,7 +116,7 @@ void add_stream_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--latency-csv", cmd->latency_csv, "write one line per frame to this CSV");
   sub->add_flag("--full-resolution", cmd->full_resolution, "keep 640x480 input");
-  sub->add_option("--intrinsics", cmd->dataset.intrinsics_preset, "TUM intrinsics preset");
+  add_camera_options(sub, cmd->dataset);
   sub->add_flag("--save-map", cmd->replay.save_map,
                 "kf: ask the server to save its map after the last frame (serve --save-map)");
   sub->add_flag("--quiet,-q", cmd->quiet, "no progress bar");

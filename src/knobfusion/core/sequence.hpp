@@ -28,6 +28,10 @@ class Sequence {
   virtual std::optional<Pose> ground_truth_pose(std::size_t index) const = 0;
   // Nominal frame period (used by replay at real rate).
   virtual double frame_period_s() const { return 1.0 / 30.0; }
+  // Where intrinsics() came from (a preset, a camera file, --camera), for the report.
+  virtual std::string intrinsics_source() const { return "the sequence's own"; }
+  // Raw depth units per metre of the files, when the frames come from integer depth images.
+  virtual std::optional<double> depth_units_per_metre() const { return std::nullopt; }
 };
 
 }  // namespace kf

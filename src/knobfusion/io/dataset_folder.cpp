@@ -14,6 +14,9 @@ namespace fs = std::filesystem;
 void validate_dataset_options(const DatasetOptions& options) {
   if (!(options.max_time_diff_s > 0) || !std::isfinite(options.max_time_diff_s))
     throw Error(fmt::format("max_time_diff_s must be positive, got {}", options.max_time_diff_s));
+  if (options.camera && !options.intrinsics_preset.empty())
+    throw Error(fmt::format("--camera and --intrinsics {} both give the camera: choose one",
+                            options.intrinsics_preset));
 }
 
 void require_dataset_folder(const std::string& folder) {

@@ -5,6 +5,8 @@
 #include <algorithm>
 
 #include "knobfusion/core/error.hpp"
+#include "knobfusion/io/camera_file.hpp"
+#include "knobfusion/io/dataset_folder.hpp"
 #include "knobfusion/io/image_io.hpp"
 #include "knobfusion/io/trajectory_io.hpp"
 
@@ -50,7 +52,8 @@ DepthImage FileListSequence::load_depth(std::size_t index) const {
   const ImageSize size{spec_.full_intrinsics.width, spec_.full_intrinsics.height};
   const std::string& path = spec_.frames[index].depth_path;
   DepthImage depth_m = with_frame_context(index, spec_.name, [&] {
-    return depth_from_raw(read_png_gray16(path, size), spec_.metres_per_unit);
+    return depth_from_raw(read_png_gray16(path, size), spec_.metres_per_unit,
+                          spec_.no_reading_raw);
   });
   if (spec_.flip_rows) flip_rows(depth_m);
   return spec_.half_resolution ? downscale_depth_2x(depth_m, spec_.downscale) : depth_m;
@@ -86,6 +89,37 @@ std::optional<Pose> FileListSequence::ground_truth_pose(std::size_t index) const
   if (!spec_.has_ground_truth || index >= spec_.frames.size()) return std::nullopt;
   return interpolate_pose(spec_.ground_truth, spec_.frames[index].timestamp_s,
                           spec_.max_ground_truth_gap_s);
+}
+
+void choose_camera(FileListSequenceSpec& spec, const std::string& folder,
+                   const DatasetOptions& options, const std::string& own_source, bool stamped) {
+  std::optional<CameraSpec> chosen = options.camera;
+  if (!chosen && options.intrinsics_preset.empty())
+    if (const std::string file = optional_file(folder, kCameraFile); !file.empty())
+      chosen = read_camera_file(file);
+  if (!chosen) {
+    spec.intrinsics_source = own_source;
+    return;
+  }
+  int width = chosen->width, height = chosen->height;
+  if (width == 0 && !spec.frames.empty()) {  // the images' own size
+    const Depth16Image first = with_frame_context(0, spec.name, [&] {
+      return read_png_gray16(spec.frames.front().depth_path);
+    });
+    width = first.width(), height = first.height();
+  }
+  spec.full_intrinsics = intrinsics_of(*chosen, width, height);
+  spec.flip_rows = false;  // the camera describes the images as stored
+  if (chosen->depth_scale) spec.metres_per_unit = static_cast<float>(1.0 / *chosen->depth_scale);
+  if (chosen->frame_rate_hz) {
+    if (stamped)
+      throw InputError(chosen->source,
+                       "'frame_rate' applies to folders without timestamps; this one has them");
+    for (std::size_t i = 0; i < spec.frames.size(); ++i)
+      spec.frames[i].timestamp_s = static_cast<double>(i) / *chosen->frame_rate_hz;
+    spec.frame_period_s = 1.0 / *chosen->frame_rate_hz;
+  }
+  spec.intrinsics_source = chosen->source;
 }
 
 double median_frame_period_s(const std::vector<FrameFiles>& frames) {

@@ -4,10 +4,12 @@
 // differ only in how they build the list; loading, flipping, downscaling and ground-truth
 // lookup live here. load() is const and touches no shared state, so frames may be loaded from
 // several threads (FramePrefetcher does).
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "knobfusion/core/sequence.hpp"
+#include "knobfusion/io/dataset_options.hpp"
 #include "knobfusion/io/image_resample.hpp"
 
 namespace kf {
@@ -25,6 +27,10 @@ struct FileListSequenceSpec {
   // depth and colour file must be exactly width x height.
   PinholeIntrinsics full_intrinsics;
   float metres_per_unit = 1.0f / 5000.0f;
+  // A raw depth value that means "no reading" besides 0 (7-Scenes: 65535).
+  std::uint16_t no_reading_raw = 0;
+  // Where full_intrinsics came from, for the report ("preset ros-default", a camera.json path).
+  std::string intrinsics_source;
   // The files' rows are stored in the opposite vertical order from full_intrinsics (ICL-NUIM).
   bool flip_rows = false;
   bool half_resolution = true;
@@ -49,6 +55,11 @@ class FileListSequence : public Sequence {
   const Trajectory* ground_truth() const override;
   std::optional<Pose> ground_truth_pose(std::size_t index) const override;
   double frame_period_s() const override { return spec_.frame_period_s; }
+  std::string intrinsics_source() const override { return spec_.intrinsics_source; }
+  // The reciprocal of the float scale, to 1e-3 units (scales are whole numbers: 5000, 1000).
+  std::optional<double> depth_units_per_metre() const override {
+    return std::round(1e3 / static_cast<double>(spec_.metres_per_unit)) / 1e3;
+  }
 
   const FrameFiles& files(std::size_t index) const { return spec_.frames.at(index); }
 
@@ -59,6 +70,14 @@ class FileListSequence : public Sequence {
   FileListSequenceSpec spec_;
   PinholeIntrinsics intrinsics_;
 };
+
+// The camera of a dataset folder by the precedence of camera_file.hpp: options.camera
+// (--camera), else the reader's own when options.intrinsics_preset was given, else the
+// folder's camera.json, else the reader's own (spec as the reader filled it, named
+// `own_source`). `stamped`: the frames have timestamps of their own (a camera's frame_rate is
+// then refused); otherwise frame_rate re-times them. Throws InputError naming the file.
+void choose_camera(FileListSequenceSpec& spec, const std::string& folder,
+                   const DatasetOptions& options, const std::string& own_source, bool stamped);
 
 // Median spacing of the timestamps (1/30 s when there are fewer than two).
 double median_frame_period_s(const std::vector<FrameFiles>& frames);

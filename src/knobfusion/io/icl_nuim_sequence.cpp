@@ -112,6 +112,7 @@ std::unique_ptr<Sequence> open_icl_nuim_sequence(const std::string& folder,
     for (StampedPose& p : spec.ground_truth) p.timestamp_s /= kIclNuimFrameRateHz;
     spec.ground_truth_path = gt;
   }
+  choose_camera(spec, folder, options, "the published ICL-NUIM camera", true);
   return std::make_unique<FileListSequence>(std::move(spec));
 }
 

@@ -4,10 +4,11 @@
 
 namespace kf {
 
-DepthImage depth_from_raw(const Depth16Image& raw, float metres_per_unit) {
+DepthImage depth_from_raw(const Depth16Image& raw, float metres_per_unit,
+                          std::uint16_t no_reading) {
   DepthImage out(raw.width(), raw.height());
   for (std::size_t i = 0; i < raw.size(); ++i)
-    out[i] = static_cast<float>(raw[i]) * metres_per_unit;
+    out[i] = raw[i] == no_reading ? 0.0f : static_cast<float>(raw[i]) * metres_per_unit;
   return out;
 }
 

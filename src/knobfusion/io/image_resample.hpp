@@ -9,7 +9,9 @@
 namespace kf {
 
 // depth_m = raw * metres_per_unit; raw 0 stays 0 (no reading).
-DepthImage depth_from_raw(const Depth16Image& raw, float metres_per_unit);
+// Metres from raw units; 0 and `no_reading` (when not 0) become 0, no reading.
+DepthImage depth_from_raw(const Depth16Image& raw, float metres_per_unit,
+                          std::uint16_t no_reading = 0);
 
 // Depth-edge test of the 2x downscale. A 2x2 block whose valid readings span more than
 // max(max_spread_m, max_spread_fraction * nearest reading) straddles a depth discontinuity;

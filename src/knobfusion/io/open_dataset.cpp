@@ -11,6 +11,7 @@
 #include "knobfusion/io/dataset_folder.hpp"
 #include "knobfusion/io/depth_folder_sequence.hpp"
 #include "knobfusion/io/icl_nuim_sequence.hpp"
+#include "knobfusion/io/seven_scenes_sequence.hpp"
 #include "knobfusion/io/tum_sequence.hpp"
 
 namespace kf {
@@ -44,6 +45,8 @@ const char* dataset_format_name(DatasetFormat format) {
       return "icl-nuim";
     case DatasetFormat::kDepthFolder:
       return "folder";
+    case DatasetFormat::kSevenScenes:
+      return "7-scenes";
   }
   return "?";
 }
@@ -52,9 +55,11 @@ DatasetFormat detect_dataset_format(const std::string& folder, const DatasetOpti
   if (options.format == "tum") return DatasetFormat::kTum;
   if (options.format == "icl-nuim") return DatasetFormat::kIclNuim;
   if (options.format == "folder") return DatasetFormat::kDepthFolder;
+  if (options.format == "7-scenes") return DatasetFormat::kSevenScenes;
   if (options.format != "auto")
-    throw Error(fmt::format("unknown dataset format '{}' (expected auto, tum, icl-nuim or folder)",
-                            options.format));
+    throw Error(fmt::format(
+        "unknown dataset format '{}' (expected auto, tum, icl-nuim, 7-scenes or folder)",
+        options.format));
   require_dataset_folder(folder);
   if (!optional_file(folder, kDepthFolderIntrinsicsFile).empty())
     return DatasetFormat::kDepthFolder;
@@ -65,10 +70,11 @@ DatasetFormat detect_dataset_format(const std::string& folder, const DatasetOpti
       return DatasetFormat::kIclNuim;
     return DatasetFormat::kTum;
   }
-  throw InputError(folder,
-                   fmt::format("not a dataset folder: looked for {} (plain depth folder), "
-                               "depth.txt (TUM RGB-D or ICL-NUIM) and associations.txt (ICL-NUIM)",
-                               kDepthFolderIntrinsicsFile));
+  if (is_seven_scenes_folder(folder)) return DatasetFormat::kSevenScenes;
+  throw InputError(folder, fmt::format("not a dataset folder: looked for {} (plain depth folder), "
+                                       "depth.txt (TUM RGB-D or ICL-NUIM), associations.txt "
+                                       "(ICL-NUIM) and frame-NNNNNN.depth.png (7-Scenes)",
+                                       kDepthFolderIntrinsicsFile));
 }
 
 std::unique_ptr<Sequence> open_dataset_folder(const std::string& path,
@@ -80,6 +86,8 @@ std::unique_ptr<Sequence> open_dataset_folder(const std::string& path,
       return open_icl_nuim_sequence(path, options);
     case DatasetFormat::kDepthFolder:
       return open_depth_folder_sequence(path, options);
+    case DatasetFormat::kSevenScenes:
+      return open_seven_scenes_sequence(path, options);
   }
   throw Error("unreachable dataset format");
 }

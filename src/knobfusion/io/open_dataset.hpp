@@ -9,7 +9,7 @@
 namespace kf {
 
 // The folder layouts open_dataset_folder can tell apart.
-enum class DatasetFormat { kTum, kIclNuim, kDepthFolder };
+enum class DatasetFormat { kTum, kIclNuim, kDepthFolder, kSevenScenes };
 
 // Detection, in order:
 //   1. intrinsics.json                                  -> plain depth folder
@@ -17,7 +17,8 @@ enum class DatasetFormat { kTum, kIclNuim, kDepthFolder };
 //      an ICL-NUIM sequence's (living_room_traj*, office_room_traj*, traj<k>[n]_frei_png, or a
 //      name with the word "icl"/"iclnuim"/"nuim")      -> ICL-NUIM
 //   3. depth.txt                                        -> TUM RGB-D
-// options.format ("tum", "icl-nuim", "folder") skips detection. Throws InputError naming the
+//   4. frame-NNNNNN.depth.png files                     -> 7-Scenes
+// options.format ("tum", "icl-nuim", "7-scenes", "folder") skips detection. Throws InputError naming the
 // folder and what was looked for when it is none of them, or kf::Error for an unknown format.
 DatasetFormat detect_dataset_format(const std::string& folder, const DatasetOptions& options = {});
 

@@ -68,6 +68,7 @@ std::unique_ptr<Sequence> open_tum_sequence(const std::string& folder,
     spec.ground_truth = read_tum_trajectory(gt);
     spec.ground_truth_path = gt;
   }
+  choose_camera(spec, folder, options, "preset " + preset, true);
   return std::make_unique<FileListSequence>(std::move(spec));
 }
 
