@@ -48,8 +48,12 @@ Pose read_pose_file(const std::string& path) {
                                            r * 4 + c));
   std::string extra;
   if (in >> extra) throw InputError(path, fmt::format("unexpected '{}' after the 4x4 matrix", extra));
-  if (!is_valid_pose(T, 1e-4)) throw InputError(path, "the pose is not a rigid transform");
-  return T;
+  const bool last_row = T.matrix().row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1), 1e-6);
+  // The files round the matrix to a few digits: accept a rotation that far from orthonormal
+  // and use the nearest rotation.
+  if (!last_row || !is_valid_pose(T, 1e-2))
+    throw InputError(path, "the pose is not a rigid transform");
+  return orthonormalized(T);
 }
 
 }  // namespace
