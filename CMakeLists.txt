@@ -6,6 +6,7 @@ option(KF_NATIVE "Compile everything for the build machine's CPU (-march=native)
 option(KF_WERROR "Treat warnings as errors" ON)
 option(KF_BUILD_TESTS "Build the tests" ON)
 option(KF_BUILD_BENCH "Build the benchmarks" ON)
+set(KF_WITH_OPENNI2 AUTO CACHE STRING "OpenNI2 live cameras: AUTO (when libopenni2-dev is installed), ON, OFF")
 option(KF_WITH_PYTHON_MODULE "Build the Python module knobfusion._core (needs nanobind)" OFF)
 if(SKBUILD)  # pip install . (scikit-build-core): the module is what the wheel is for
   set(KF_WITH_PYTHON_MODULE ON)
@@ -27,7 +28,7 @@ set(KF_PYTHON "${PROJECT_BINARY_DIR}/venv/bin/python" CACHE FILEPATH "Python wit
 set(KF_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared reference data")
 
 # Every module is required: a missing one is a configure error, never a silently smaller build.
-foreach(module core io synth eval map backend tracking pipeline server)
+foreach(module core io camera synth eval map backend tracking pipeline server)
   add_subdirectory(src/knobfusion/${module})
 endforeach()
 add_subdirectory(apps)

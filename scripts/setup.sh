@@ -10,6 +10,7 @@ apt_packages=(
   libeigen3-dev libcli11-dev nlohmann-json3-dev libfmt-dev libpng-dev libdeflate-dev libjpeg-dev zlib1g-dev libcpp-httplib-dev chromium clang-14 libclang-rt-14-dev
   libtbb-dev libhwy-dev libgtest-dev libgmock-dev libbenchmark-dev
   ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers pocl-opencl-icd clinfo
+  libopenni2-dev
   postgresql python3 python3-venv python3-dev
 )
 missing=()

@@ -59,7 +59,8 @@ t_apt=$(elapsed)
 test_dirs="unit/core;unit/cpu_backend;unit/map;unit/tracking"
 test_targets=(test_core test_cpu_backend test_map test_tracking)
 cmake -S . -B "$build" -DCMAKE_TOOLCHAIN_FILE="$root/cmake/toolchains/aarch64-linux-gnu.cmake" \
-  -DCMAKE_BUILD_TYPE=Release -DKF_WITH_OPENCL=OFF -DKF_BUILD_BENCH=OFF -DKF_BUILD_TESTS=ON \
+  -DCMAKE_BUILD_TYPE=Release -DKF_WITH_OPENCL=OFF -DKF_WITH_OPENNI2=OFF -DKF_BUILD_BENCH=OFF \
+  -DKF_BUILD_TESTS=ON \
   -DKF_TEST_DIRS="$test_dirs" -DKF_QEMU_AARCH64="$qemu" -DKF_QEMU_LD_PREFIX="$ld_prefix" >/dev/null
 # gtest_discover_tests writes the emulator into each executable's test list when it links: a
 # list made with another qemu or -L root (an older configure) is dropped with its executable,

@@ -9,9 +9,11 @@
 
 #include "camera_flags.hpp"
 #include "commands.hpp"
+#include "knobfusion/camera/openni2_source.hpp"
 #include "knobfusion/core/error.hpp"
 #include "knobfusion/core/pose.hpp"
 #include "knobfusion/io/depth_preview.hpp"
+#include "knobfusion/io/tum_recorder.hpp"
 #include "knobfusion/pipeline/backend_factory.hpp"
 #include "knobfusion/pipeline/open_input.hpp"
 #include "knobfusion/pipeline/run_outputs.hpp"
@@ -38,6 +40,7 @@ struct RunCommand {
   SettingFlags settings;
   std::string simd;
   MapFlags map_file;
+  std::string record_dir;
 };
 
 void write_previews(const RunCommand& cmd, const FrameLog& log, const RgbdFrame* frame,
@@ -62,8 +65,12 @@ void execute(RunCommand& cmd) {
   cmd.dataset.load_color = config.fuse_color;
   cmd.outputs.mesh = !cmd.no_mesh;
 
-  const std::unique_ptr<Sequence> sequence = open_input(cmd.input, cmd.dataset);
+  if (is_openni2_input(cmd.input) && cmd.frames == 0)
+    throw Error("a live camera needs --frames N with run (how many frames to map)");
+  const std::unique_ptr<Sequence> sequence = open_input(cmd.input, cmd.dataset, cmd.frames);
   const PinholeIntrinsics K = sequence->intrinsics();
+  std::optional<TumRecorder> recorder;
+  if (!cmd.record_dir.empty()) recorder.emplace(cmd.record_dir, K);
   prepare_output_dir(cmd.out);
   DeviceRegistry devices;
   Pipeline pipeline(config, K, make_map_backend(config, devices, K.width, K.height),
@@ -83,6 +90,7 @@ void execute(RunCommand& cmd) {
   const std::size_t total =
       std::min(run.max_frames, sequence->size() - std::min(cmd.first, sequence->size()));
   run.on_frame = [&](const FrameLog& log, const RgbdFrame* frame) {
+    if (recorder && frame != nullptr) recorder->record(*frame);
     write_previews(cmd, log, frame, total, cmd.first);
   };
   if (!cmd.quiet)
@@ -112,7 +120,8 @@ void add_run_command(CLI::App& app) {
                                      "Dense SLAM over a sequence: track, fuse, ray cast; writes "
                                      "trajectory, mesh, render and report");
   sub->add_option("dataset", cmd->input,
-                  "TUM RGB-D / ICL-NUIM / depth folder, or a synthetic spec such as "
+                  "TUM RGB-D / ICL-NUIM / 7-Scenes / depth folder, a live camera "
+                  "(openni2:// or openni2://URI, with --frames N), or a synthetic spec such as "
                   "'synthetic:trajectory=orbit,frames=120,noise=none' (default: the built-in "
                   "synthetic sequence)");
   sub->add_option("--out", cmd->out, "output folder")->capture_default_str();
@@ -130,6 +139,9 @@ void add_run_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--quiet,-q", cmd->quiet, "no progress bar");
   cmd->map_file.add_to(sub, "at the end");
+  sub->add_option("--record", cmd->record_dir,
+                  "write the frames fused as a TUM-layout folder with its camera.json (a live "
+                  "camera's session, replayed with `run DIR --full-resolution`)");
   add_simd_option(sub, cmd->simd);
   cmd->settings.add_to(sub);
   sub->callback([cmd] { execute(*cmd); });

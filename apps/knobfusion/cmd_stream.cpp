@@ -6,6 +6,8 @@
 
 #include "camera_flags.hpp"
 #include "commands.hpp"
+#include "knobfusion/camera/openni2_source.hpp"
+#include "knobfusion/io/tum_recorder.hpp"
 #include "knobfusion/core/error.hpp"
 #include "knobfusion/pipeline/open_input.hpp"
 #include "knobfusion/server/replay_client.hpp"
@@ -28,6 +30,7 @@ struct StreamCommand {
   bool full_resolution = false;
   bool quiet = false;
   std::string latency_csv;
+  std::string record_dir;
   DatasetOptions dataset;
   server::ReplayOptions replay;
 };
@@ -58,7 +61,14 @@ void execute(StreamCommand& cmd) {
   cmd.dataset.half_resolution = !cmd.full_resolution;
   cmd.dataset.load_color = cmd.color;
 
-  const std::unique_ptr<Sequence> sequence = open_input(cmd.input, cmd.dataset);
+  if (is_openni2_input(cmd.input) && r.frames == 0)
+    throw Error("a live camera needs --frames N with stream (how many frames to send)");
+  const std::unique_ptr<Sequence> sequence = open_input(cmd.input, cmd.dataset, r.frames);
+  std::optional<TumRecorder> recorder;
+  if (!cmd.record_dir.empty()) {
+    recorder.emplace(cmd.record_dir, sequence->intrinsics());
+    r.on_loaded = [&recorder](const RgbdFrame& frame) { recorder->record(frame); };
+  }
   const server::ReplaySummary summary = r.protocol == server::StreamProtocol::kTablet
                                             ? server::replay_tablet(*sequence, r)
                                             : server::replay_kf(*sequence, r);
@@ -85,7 +95,9 @@ void add_stream_command(CLI::App& app) {
   auto cmd = std::make_shared<StreamCommand>();
   CLI::App* sub = app.add_subcommand(
       "stream", "Replay a sequence to a knobfusion server and record round-trip latencies");
-  sub->add_option("dataset", cmd->input, "TUM / ICL-NUIM / depth folder or synthetic spec");
+  sub->add_option("dataset", cmd->input,
+                  "TUM / ICL-NUIM / 7-Scenes / depth folder, a live camera (openni2://[URI], with "
+                  "--frames N) or a synthetic spec");
   sub->add_option("--to", cmd->to, "server HOST:PORT")->required();
   sub->add_option("--protocol", cmd->protocol, "kf (docs/protocol.md) or tablet (the paper's)")
       ->check(CLI::IsMember({"kf", "tablet"}))
@@ -117,6 +129,8 @@ void add_stream_command(CLI::App& app) {
   sub->add_option("--latency-csv", cmd->latency_csv, "write one line per frame to this CSV");
   sub->add_flag("--full-resolution", cmd->full_resolution, "keep 640x480 input");
   add_camera_options(sub, cmd->dataset);
+  sub->add_option("--record", cmd->record_dir,
+                  "write the frames sent as a TUM-layout folder with its camera.json");
   sub->add_flag("--save-map", cmd->replay.save_map,
                 "kf: ask the server to save its map after the last frame (serve --save-map)");
   sub->add_flag("--quiet,-q", cmd->quiet, "no progress bar");

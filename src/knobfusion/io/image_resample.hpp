@@ -8,7 +8,6 @@
 
 namespace kf {
 
-// depth_m = raw * metres_per_unit; raw 0 stays 0 (no reading).
 // Metres from raw units; 0 and `no_reading` (when not 0) become 0, no reading.
 DepthImage depth_from_raw(const Depth16Image& raw, float metres_per_unit,
                           std::uint16_t no_reading = 0);

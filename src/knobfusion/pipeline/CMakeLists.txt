@@ -1,4 +1,4 @@
-kf_add_module(NAME kf_pipeline DEPS kf_core kf_io kf_synth kf_eval kf_map kf_backend kf_backend_cpu kf_tracking TBB::tbb fmt::fmt nlohmann_json::nlohmann_json)
+kf_add_module(NAME kf_pipeline DEPS kf_core kf_io kf_camera kf_synth kf_eval kf_map kf_backend kf_backend_cpu kf_tracking TBB::tbb fmt::fmt nlohmann_json::nlohmann_json)
 if(TARGET kf_backend_opencl)
   target_link_libraries(kf_pipeline PUBLIC kf_backend_opencl)
   target_compile_definitions(kf_pipeline PRIVATE KF_HAVE_OPENCL=1)

@@ -4,6 +4,7 @@
 // the round-trip latency of every frame (send to result; tablet: send to the last of the ack
 // and the complete UDP image).
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -33,6 +34,7 @@ struct ReplayOptions {
   double result_timeout_s = 30;
   std::string depth_folder;  // tablet: also write the depth maps the server will see
   bool save_map = false;     // kf: ask the server to save its map after the last frame
+  std::function<void(const RgbdFrame&)> on_loaded;  // each frame before it is sent
   bool progress = true;
 };
 

@@ -120,6 +120,7 @@ ReplaySummary replay_kf(const Sequence& sequence, const ReplayOptions& o) {
           continue;
         }
         recorder.loaded(i, true, frame.timestamp_s);
+        if (o.on_loaded) o.on_loaded(frame);
         if (i == first) first_timestamp_s = frame.timestamp_s;
         const Bytes message = encode_frame(frame, i, o.encoding);
         if (base_ms < 0) base_ms = clock.elapsed_ms();

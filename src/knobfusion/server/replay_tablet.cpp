@@ -113,6 +113,7 @@ ReplaySummary replay_tablet(const Sequence& sequence, const ReplayOptions& o) {
         continue;
       }
       rec.timestamp_s = frame.timestamp_s;
+      if (o.on_loaded) o.on_loaded(frame);
       rec.sequence = counter;
       const std::vector<Point3f> points = backproject(frame.depth_m, K);
       if (!o.depth_folder.empty())

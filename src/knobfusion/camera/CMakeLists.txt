@@ -1,0 +1,15 @@
+# Live cameras. OpenNI2 (Kinect, Xtion, Orbbec) is optional: KF_WITH_OPENNI2=AUTO builds it when
+# libopenni2-dev is installed; without it the openni2:// source says how to get it.
+set(sources openni2_source.cpp)
+if(OPENNI2_FOUND)
+  list(APPEND sources openni2_sequence.cpp)
+else()
+  list(APPEND sources openni2_unavailable.cpp)
+endif()
+add_library(kf_camera STATIC ${sources})
+target_include_directories(kf_camera PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(kf_camera PUBLIC kf_core kf_io fmt::fmt)
+if(OPENNI2_FOUND)
+  target_link_libraries(kf_camera PRIVATE PkgConfig::OPENNI2)
+endif()
+kf_set_compiler_options(kf_camera)
