@@ -14,6 +14,7 @@
 #include "knobfusion/core/error.hpp"
 #include "knobfusion/map/map_file.hpp"
 #include "knobfusion/pipeline/run_outputs.hpp"
+#include "camera_flags.hpp"
 #include "map_flags.hpp"
 #include "setting_flags.hpp"
 #include "simd_option.hpp"
@@ -40,6 +41,9 @@ void execute(ServeCommand& cmd) {
   o.session.outputs.mesh = !cmd.no_mesh;
   o.limits.max_payload_bytes = static_cast<std::uint32_t>(cmd.max_payload_mb * (1 << 20));
   server::check_bind_policy(o);
+  if (!o.record_dir.empty() && o.source.empty())
+    throw Error("--record records a --source (a network producer can record with stream --record)");
+  o.source_dataset.load_color = o.session.config.fuse_color;
   prepare_output_dir(o.session.out_dir);  // a folder that cannot be made fails now, not at the end
   o.session.initial_pose = cmd.map_file.start_pose();
   o.session.load_map_path = cmd.map_file.load_map;
@@ -123,6 +127,13 @@ void add_serve_command(CLI::App& app) {
   sub->add_option("--max-payload-mb", cmd->max_payload_mb, "largest accepted message (MiB)")
       ->check(CLI::Range(0.01, 1024.0))
       ->capture_default_str();
+  sub->add_option("--source", o.source,
+                  "feed the session from inside the server: a live camera (openni2:// or "
+                  "openni2://URI) or a sequence (played at its own rate), until it ends or the "
+                  "server stops");
+  sub->add_option("--record", o.record_dir,
+                  "with --source: write the frames fed as a TUM-layout folder with camera.json");
+  add_camera_options(sub, o.source_dataset);
   sub->add_flag("--no-mesh", cmd->no_mesh, "skip marching cubes at shutdown");
   cmd->map_file.add_to(sub, "on shutdown and on a SAVE request (default: OUT/map.kfmap)");
   sub->add_flag("--no-save-map", cmd->no_save_map, "write no map file");

@@ -49,3 +49,30 @@ def test_the_live_camera_without_a_device_is_a_clear_error(kf_binary, tmp_path):
             or "built without OpenNI2" in r.stderr), r.stderr
     r = kf(kf_binary, "stream", "openni2://", "--frames", 10, "--to", "127.0.0.1:9")
     assert r.returncode == 1 and "openni2://" in r.stderr, r.stderr
+
+
+def test_serve_feeds_itself_from_a_source_and_records_it(kf_binary, tmp_path):
+    from server_util import ServeProcess
+    import time
+    rec = tmp_path / "rec"
+    serve = ServeProcess(kf_binary, tmp_path / "served", "--no-mesh", "--source",
+                         "synthetic:frames=30,noise=none", "--record", str(rec))
+    try:
+        deadline = time.time() + 60
+        while "frames fed" not in serve.log_text() and time.time() < deadline:
+            time.sleep(0.2)
+        assert "30 frames fed (0 load errors), 30 recorded" in serve.log_text(), serve.log_text()
+        assert serve.stop() == 0
+    finally:
+        serve.kill()
+    report = json.loads((tmp_path / "served" / "report.json").read_text())
+    processed = report["server"]["frames_processed"]
+    assert processed + report["server"]["frames_dropped_queue_full"] == 30
+    assert len(np.loadtxt(tmp_path / "served" / "trajectory.txt", ndmin=2)) == processed
+    assert len(list((rec / "depth").glob("*.png"))) == 30
+    assert report["map_file"]["frames"] == processed
+
+    r = kf(kf_binary, "serve", "--port", 0, "--tablet-port", -1, "--http-port", -1, "--out",
+           tmp_path / "none", "--source", "openni2://")
+    assert r.returncode == 1 and "openni2://" in r.stderr, r.stderr
+    assert not (tmp_path / "none" / "report.json").exists()

@@ -5,6 +5,7 @@
 #include <csignal>
 
 #include "knobfusion/core/error.hpp"
+#include "knobfusion/pipeline/open_input.hpp"
 #include "knobfusion/server/connections.hpp"
 #include "knobfusion/server/log.hpp"
 
@@ -53,6 +54,10 @@ void Server::start() {
         [this] { accept_loop(tablet_listener_, serve_tablet_connection, "tablet"); });
   log_event("listening on {}: kf protocol {}, tablet protocol {}, viewer http {}", options_.host,
             ports_.kf, ports_.tablet, ports_.http);
+  if (!options_.source.empty())
+    source_ = std::make_unique<LocalSource>(
+        *ctx_, open_input(options_.source, options_.source_dataset), options_.record_dir);
+  started_ = true;
 }
 
 void Server::accept_loop(const Socket& listener, Handler handler, const char* what) {
@@ -94,11 +99,13 @@ std::string Server::stop() {
   log_event("stopping: finishing queued frames, then writing outputs");
   ctx_->stopping = true;
   for (std::thread& t : acceptors_) t.join();
+  if (source_) source_->join();
   {
     const std::lock_guard<std::mutex> lock(connections_mutex_);
     for (Connection& c : connections_) c.thread.join();
   }
   if (http_) http_->stop();
+  if (!started_) return options_.session.out_dir;  // a start that failed leaves no outputs
   const std::string out = session_->finish(ctx_->stats());
   log_event("outputs written to {}/", out);
   return out;

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "knobfusion/server/http_viewer.hpp"
+#include "knobfusion/server/local_source.hpp"
 #include "knobfusion/server/server_context.hpp"
 #include "knobfusion/server/socket.hpp"
 
@@ -43,6 +44,7 @@ class Server {
   std::unique_ptr<Session> session_;
   std::unique_ptr<ServerContext> ctx_;
   std::unique_ptr<HttpViewer> http_;
+  std::unique_ptr<LocalSource> source_;
   Socket kf_listener_, tablet_listener_;
   std::vector<std::thread> acceptors_;
   std::mutex connections_mutex_;
@@ -53,6 +55,7 @@ class Server {
   std::list<Connection> connections_;  // finished ones are joined by the accept loops
   std::atomic<int> open_connections_{0};
   BoundPorts ports_;
+  bool started_ = false;  // start() completed: stop() writes the outputs
   bool stopped_ = false;
 };
 

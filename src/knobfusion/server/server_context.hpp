@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "knobfusion/io/dataset_options.hpp"
 #include "knobfusion/server/kf_protocol.hpp"
 #include "knobfusion/server/session.hpp"
 #include "knobfusion/server/viewer_hub.hpp"
@@ -31,6 +32,9 @@ struct ServerOptions {
   int max_connections = 16;      // producer-port connections at once (including refused ones)
   int max_viewers = 32;
   SessionOptions session;
+  std::string source;         // serve --source: a camera or sequence fed inside the process
+  DatasetOptions source_dataset;
+  std::string record_dir;     // with source: record what it feeds
 };
 
 class ServerContext {
