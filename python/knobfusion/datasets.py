@@ -26,9 +26,9 @@ class Dataset:
     """A sequence: len(), [i], iteration, .intrinsics, .ground_truth (Trajectory or None)."""
 
     def __init__(self, spec: str, *, half_resolution: bool = True, color: bool = False,
-                 intrinsics: str = ""):
+                 intrinsics: str = "", camera: str = ""):
         self.spec = spec
-        self._core = core.Dataset(spec, half_resolution, color, intrinsics)
+        self._core = core.Dataset(spec, half_resolution, color, intrinsics, camera)
 
     @property
     def name(self) -> str:
@@ -37,6 +37,11 @@ class Dataset:
     @property
     def intrinsics(self) -> Intrinsics:
         return self._core.intrinsics
+
+    @property
+    def intrinsics_source(self) -> str:
+        """Where the intrinsics came from: a preset, a camera.json, the camera argument."""
+        return self._core.intrinsics_source
 
     @property
     def ground_truth(self) -> Trajectory | None:
@@ -59,13 +64,16 @@ class Dataset:
 
 
 def open_dataset(path_or_spec, *, half_resolution: bool = True, color: bool = False,
-                 intrinsics: str = "") -> Dataset:
-    """A dataset folder (TUM RGB-D, ICL-NUIM, depth folder) or a synthetic spec such as
-    "synthetic:trajectory=orbit,frames=120". half_resolution: 640x480 to 320x240 as the paper
-    (and `knobfusion run`) does; color: load registered colour; intrinsics: a TUM preset
-    ("ros-default", "freiburg1", ..., "auto"). Errors name the file: ValueError."""
+                 intrinsics: str = "", camera: str = "") -> Dataset:
+    """A dataset folder (TUM RGB-D, ICL-NUIM, 7-Scenes, depth folder) or a synthetic spec such
+    as "synthetic:trajectory=orbit,frames=120". half_resolution: 640x480 to 320x240 as the
+    paper (and `knobfusion run`) does; color: load registered colour; intrinsics: a TUM preset
+    ("ros-default", "freiburg1", ..., "auto"); camera: "fx,fy,cx,cy[,depth_scale]" as the
+    CLI's --camera (else the folder's camera.json, else its format's own). Errors name the
+    file: ValueError."""
     spec = str(path_or_spec) if isinstance(path_or_spec, Path) else path_or_spec
     if not isinstance(spec, str):
         raise TypeError(f"path_or_spec: expected a path or a spec string, got "
                         f"{type(path_or_spec).__name__}")
-    return Dataset(spec, half_resolution=half_resolution, color=color, intrinsics=intrinsics)
+    return Dataset(spec, half_resolution=half_resolution, color=color, intrinsics=intrinsics,
+                   camera=camera)

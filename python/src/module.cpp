@@ -16,6 +16,7 @@
 #include "knobfusion/io/ply_writer.hpp"
 #include "knobfusion/io/trajectory_io.hpp"
 #include "knobfusion/pipeline/config_json.hpp"
+#include "knobfusion/io/camera_file.hpp"
 #include "knobfusion/pipeline/open_input.hpp"
 #include "knobfusion/pipeline/render.hpp"
 #include "py_pipeline.hpp"
@@ -160,13 +161,15 @@ nb::tuple mesh_arrays(const Mesh& m) {
 class PyDataset {
  public:
   PyDataset(const std::string& spec, bool half_resolution, bool color,
-            const std::string& intrinsics) {
+            const std::string& intrinsics, const std::string& camera) {
     DatasetOptions options;
     options.half_resolution = half_resolution;
     options.load_color = color;
     options.intrinsics_preset = intrinsics;
+    if (!camera.empty()) options.camera = parse_camera_flag(camera);
     sequence_ = open_input(spec, options);
   }
+  std::string intrinsics_source() const { return sequence_->intrinsics_source(); }
   std::size_t size() const { return sequence_->size(); }
   std::string name() const { return sequence_->name(); }
   PinholeIntrinsics intrinsics() const { return sequence_->intrinsics(); }
@@ -379,11 +382,13 @@ NB_MODULE(_core, m) {
           "path"_a, "T_W_C"_a = nb::none());
 
   nb::class_<PyDataset>(m, "Dataset")
-      .def(nb::init<const std::string&, bool, bool, const std::string&>(), "spec"_a,
-           "half_resolution"_a = true, "color"_a = false, "intrinsics"_a = "")
+      .def(nb::init<const std::string&, bool, bool, const std::string&, const std::string&>(),
+           "spec"_a, "half_resolution"_a = true, "color"_a = false, "intrinsics"_a = "",
+           "camera"_a = "")
       .def("__len__", &PyDataset::size)
       .def_prop_ro("name", &PyDataset::name)
       .def_prop_ro("intrinsics", &PyDataset::intrinsics)
+      .def_prop_ro("intrinsics_source", &PyDataset::intrinsics_source)
       .def("frame", &PyDataset::frame, "index"_a)
       .def("ground_truth", &PyDataset::ground_truth);
 
