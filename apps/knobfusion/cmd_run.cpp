@@ -80,7 +80,8 @@ void execute(RunCommand& cmd) {
     const MapFileState loaded = pipeline.load_map(cmd.map_file.load_map, start_pose);
     if (!cmd.quiet)
       fmt::print(stderr, "knobfusion: map {} loaded ({} blocks, saved after {} frames)\n",
-                 cmd.map_file.load_map, pipeline.map_backend().map().allocated_blocks(), loaded.frames);
+                 cmd.map_file.load_map, pipeline.map_backend().map().allocated_blocks(),
+                 loaded.frames);
   }
 
   RunOptions run;

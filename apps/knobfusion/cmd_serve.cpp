@@ -9,12 +9,12 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "camera_flags.hpp"
 #include "commands.hpp"
-#include "knobfusion/server/server.hpp"
 #include "knobfusion/core/error.hpp"
 #include "knobfusion/map/map_file.hpp"
 #include "knobfusion/pipeline/run_outputs.hpp"
-#include "camera_flags.hpp"
+#include "knobfusion/server/server.hpp"
 #include "map_flags.hpp"
 #include "setting_flags.hpp"
 #include "simd_option.hpp"
@@ -54,10 +54,9 @@ void execute(ServeCommand& cmd) {
   }
   if (cmd.no_save_map && !cmd.map_file.save_map.empty())
     throw Error("--no-save-map and --save-map contradict each other");
-  o.session.save_map_path =
-      cmd.no_save_map                 ? ""
-      : cmd.map_file.save_map.empty() ? o.session.out_dir + "/map.kfmap"
-                                      : cmd.map_file.save_map;
+  o.session.save_map_path = cmd.no_save_map                 ? ""
+                            : cmd.map_file.save_map.empty() ? o.session.out_dir + "/map.kfmap"
+                                                            : cmd.map_file.save_map;
 
   // Signals go to this thread only (sigwait below); every server thread inherits the mask.
   sigset_t signals;

@@ -7,8 +7,8 @@
 #include "camera_flags.hpp"
 #include "commands.hpp"
 #include "knobfusion/camera/openni2_source.hpp"
-#include "knobfusion/io/tum_recorder.hpp"
 #include "knobfusion/core/error.hpp"
+#include "knobfusion/io/tum_recorder.hpp"
 #include "knobfusion/pipeline/open_input.hpp"
 #include "knobfusion/server/replay_client.hpp"
 
@@ -82,8 +82,8 @@ void execute(StreamCommand& cmd) {
     throw Error(summary.error + " (the latency CSV has what was answered)");
   if (r.save_map) {
     if (!summary.saved) throw Error("stream: the server did not answer the SAVE request");
-    if (!summary.saved->ok) throw Error("stream: the server did not save its map: " +
-                                        summary.saved->detail);
+    if (!summary.saved->ok)
+      throw Error("stream: the server did not save its map: " + summary.saved->detail);
     fmt::print("stream: the server saved its map to {} ({} bytes, {} frames)\n",
                summary.saved->detail, summary.saved->file_bytes, summary.saved->frames);
   }

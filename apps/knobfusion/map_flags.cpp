@@ -10,9 +10,9 @@
 namespace kf::cli {
 
 void MapFlags::add_to(CLI::App* app, const std::string& when_saved) {
-  app->add_option("--save-map", save_map,
-                  "write the map (and the last pose) to this file " + when_saved +
-                      " (docs/map_format.md)");
+  app->add_option(
+      "--save-map", save_map,
+      "write the map (and the last pose) to this file " + when_saved + " (docs/map_format.md)");
   app->add_option("--load-map", load_map,
                   "start from a saved map, tracking from its last pose (or --initial-pose)")
       ->check(CLI::ExistingFile);

@@ -103,8 +103,8 @@ class Openni2Sequence : public Sequence {
   RgbdFrame load(std::size_t index) const override {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (index != next_index_)
-      throw Error(fmt::format("{}: a live camera is read in order (frame {} asked, {} next)",
-                              name_, index, next_index_));
+      throw Error(fmt::format("{}: a live camera is read in order (frame {} asked, {} next)", name_,
+                              index, next_index_));
     ++next_index_;
     openni::VideoStream* streams[] = {&depth_};
     int ready = -1;

@@ -60,9 +60,9 @@ CameraSpec read_camera_file(const std::string& path, const std::vector<std::stri
       return std::find(keys.begin(), keys.end(), item.key()) != keys.end();
     };
     if (!known(kCameraKeys) && !known(kOptionalKeys))
-      throw InputError(path, fmt::format("unknown key '{}' (allowed: {}, {})", item.key(),
-                                         fmt::join(kCameraKeys, ", "),
-                                         fmt::join(kOptionalKeys, ", ")));
+      throw InputError(path,
+                       fmt::format("unknown key '{}' (allowed: {}, {})", item.key(),
+                                   fmt::join(kCameraKeys, ", "), fmt::join(kOptionalKeys, ", ")));
   }
   CameraSpec c;
   c.fx = static_cast<float>(number(path, j, "fx", true));
@@ -91,9 +91,10 @@ CameraSpec parse_camera_flag(const std::string& text) {
     const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
     if (field.empty() || ec != std::errc() || end != field.data() + field.size() ||
         !std::isfinite(v))
-      throw Error(fmt::format("--camera {}: '{}' is not a number (expected "
-                              "fx,fy,cx,cy[,depth_scale])",
-                              text, field));
+      throw Error(
+          fmt::format("--camera {}: '{}' is not a number (expected "
+                      "fx,fy,cx,cy[,depth_scale])",
+                      text, field));
     values.push_back(v);
     at = comma + 1;
   }

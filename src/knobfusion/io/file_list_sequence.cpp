@@ -52,8 +52,7 @@ DepthImage FileListSequence::load_depth(std::size_t index) const {
   const ImageSize size{spec_.full_intrinsics.width, spec_.full_intrinsics.height};
   const std::string& path = spec_.frames[index].depth_path;
   DepthImage depth_m = with_frame_context(index, spec_.name, [&] {
-    return depth_from_raw(read_png_gray16(path, size), spec_.metres_per_unit,
-                          spec_.no_reading_raw);
+    return depth_from_raw(read_png_gray16(path, size), spec_.metres_per_unit, spec_.no_reading_raw);
   });
   if (spec_.flip_rows) flip_rows(depth_m);
   return spec_.half_resolution ? downscale_depth_2x(depth_m, spec_.downscale) : depth_m;
@@ -103,9 +102,8 @@ void choose_camera(FileListSequenceSpec& spec, const std::string& folder,
   }
   int width = chosen->width, height = chosen->height;
   if (width == 0 && !spec.frames.empty()) {  // the images' own size
-    const Depth16Image first = with_frame_context(0, spec.name, [&] {
-      return read_png_gray16(spec.frames.front().depth_path);
-    });
+    const Depth16Image first = with_frame_context(
+        0, spec.name, [&] { return read_png_gray16(spec.frames.front().depth_path); });
     width = first.width(), height = first.height();
   }
   spec.full_intrinsics = intrinsics_of(*chosen, width, height);

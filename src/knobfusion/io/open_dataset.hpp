@@ -18,8 +18,9 @@ enum class DatasetFormat { kTum, kIclNuim, kDepthFolder, kSevenScenes };
 //      name with the word "icl"/"iclnuim"/"nuim")      -> ICL-NUIM
 //   3. depth.txt                                        -> TUM RGB-D
 //   4. frame-NNNNNN.depth.png files                     -> 7-Scenes
-// options.format ("tum", "icl-nuim", "7-scenes", "folder") skips detection. Throws InputError naming the
-// folder and what was looked for when it is none of them, or kf::Error for an unknown format.
+// options.format ("tum", "icl-nuim", "7-scenes", "folder") skips detection. Throws InputError
+// naming the folder and what was looked for when it is none of them, or kf::Error for an unknown
+// format.
 DatasetFormat detect_dataset_format(const std::string& folder, const DatasetOptions& options = {});
 
 std::unique_ptr<Sequence> open_dataset_folder(const std::string& path,

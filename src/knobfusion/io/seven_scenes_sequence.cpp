@@ -44,10 +44,11 @@ Pose read_pose_file(const std::string& path) {
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c)
       if (!(in >> T.matrix()(r, c)))
-        throw InputError(path, fmt::format("expected 16 numbers (a 4x4 matrix), found {}",
-                                           r * 4 + c));
+        throw InputError(path,
+                         fmt::format("expected 16 numbers (a 4x4 matrix), found {}", r * 4 + c));
   std::string extra;
-  if (in >> extra) throw InputError(path, fmt::format("unexpected '{}' after the 4x4 matrix", extra));
+  if (in >> extra)
+    throw InputError(path, fmt::format("unexpected '{}' after the 4x4 matrix", extra));
   const bool last_row = T.matrix().row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1), 1e-6);
   // The files round the matrix to a few digits: accept a rotation that far from orthonormal
   // and use the nearest rotation.
@@ -72,9 +73,10 @@ std::unique_ptr<Sequence> open_seven_scenes_sequence(const std::string& folder,
   validate_dataset_options(options);
   require_dataset_folder(folder);
   if (!options.intrinsics_preset.empty())
-    throw Error(fmt::format("{}: intrinsics preset '{}' does not apply to 7-Scenes folders (use "
-                            "--camera or a camera.json)",
-                            folder, options.intrinsics_preset));
+    throw Error(
+        fmt::format("{}: intrinsics preset '{}' does not apply to 7-Scenes folders (use "
+                    "--camera or a camera.json)",
+                    folder, options.intrinsics_preset));
   const std::vector<long> numbers = depth_frame_numbers(folder);
   if (numbers.empty()) throw InputError(folder, "no frame-NNNNNN.depth.png files");
 

@@ -38,14 +38,15 @@ TumRecorder::TumRecorder(const std::string& folder, const PinholeIntrinsics& K)
     : folder_(folder), K_(K) {
   std::error_code ec;
   if (fs::exists(fs::path(folder) / "depth.txt", ec))
-    throw Error(fmt::format("{}: already holds a recording (depth.txt); record into a new folder",
-                            folder));
+    throw Error(
+        fmt::format("{}: already holds a recording (depth.txt); record into a new folder", folder));
   fs::create_directories(fs::path(folder) / "depth", ec);
   if (!ec) fs::create_directories(fs::path(folder) / "rgb", ec);
-  if (ec) throw Error(fmt::format("{}: cannot create the recording folder ({})", folder, ec.message()));
-  const nlohmann::json camera = {{"width", K.width}, {"height", K.height}, {"fx", K.fx},
-                                 {"fy", K.fy},       {"cx", K.cx},         {"cy", K.cy},
-                                 {"depth_scale", kUnitsPerMetre}};
+  if (ec)
+    throw Error(fmt::format("{}: cannot create the recording folder ({})", folder, ec.message()));
+  const nlohmann::json camera = {
+      {"width", K.width}, {"height", K.height},           {"fx", K.fx}, {"fy", K.fy}, {"cx", K.cx},
+      {"cy", K.cy},       {"depth_scale", kUnitsPerMetre}};
   std::ofstream(fs::path(folder) / "camera.json") << camera.dump(2) << '\n';
   depth_list_.reset(open_list(fs::path(folder) / "depth.txt", "depth maps"));
   rgb_list_.reset(open_list(fs::path(folder) / "rgb.txt", "color images"));

@@ -308,8 +308,7 @@ MapFileState state_of(const ValidMapFile& file) {
   state.frames = h.frames;
   state.visible_slots.resize(static_cast<std::size_t>(h.visible_count));
   if (h.visible_count > 0)
-    std::memcpy(state.visible_slots.data(), file.visible,
-                state.visible_slots.size() * sizeof(int));
+    std::memcpy(state.visible_slots.data(), file.visible, state.visible_slots.size() * sizeof(int));
   return state;
 }
 
@@ -318,11 +317,11 @@ MapFileState state_of(const ValidMapFile& file) {
 MapFileState load_map(const std::string& path, TsdfMap& map) {
   const ValidMapFile file = read_valid(path, map.config());
   const Header& h = file.header;
-  map.restore(std::vector<kf_hash_entry>(file.entries, file.entries + entry_count(h)),
-              reinterpret_cast<const kf_voxel*>(file.pool),
-              h.with_color ? reinterpret_cast<const kf_voxel_rgb*>(file.pool + pool_bytes(h))
-                           : nullptr,
-              h.allocated_blocks, h.used_excess);
+  map.restore(
+      std::vector<kf_hash_entry>(file.entries, file.entries + entry_count(h)),
+      reinterpret_cast<const kf_voxel*>(file.pool),
+      h.with_color ? reinterpret_cast<const kf_voxel_rgb*>(file.pool + pool_bytes(h)) : nullptr,
+      h.allocated_blocks, h.used_excess);
   return state_of(file);
 }
 

@@ -15,8 +15,9 @@ std::unique_ptr<Sequence> open_input(const std::string& input, const DatasetOpti
                                      std::size_t max_frames) {
   if (is_synthetic_spec(input)) {
     if (options.camera)
-      throw Error("--camera describes a dataset folder's camera; a synthetic sequence takes "
-                  "fx=...,fy=...,width=... in its spec");
+      throw Error(
+          "--camera describes a dataset folder's camera; a synthetic sequence takes "
+          "fx=...,fy=...,width=... in its spec");
     return std::make_unique<synth::SyntheticSequence>(synth::parse_synthetic_spec(input));
   }
   if (is_openni2_input(input)) return open_openni2(input, options, max_frames);

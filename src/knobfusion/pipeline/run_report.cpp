@@ -63,8 +63,12 @@ nlohmann::json make_run_report(const RunDescription& what, const Sequence& seque
   report["sequence"] = sequence.name();
   report["intrinsics"] = sequence.intrinsics().to_string();
   const PinholeIntrinsics& K = sequence.intrinsics();
-  report["camera"] = {{"width", K.width}, {"height", K.height}, {"fx", K.fx},
-                      {"fy", K.fy},       {"cx", K.cx},         {"cy", K.cy},
+  report["camera"] = {{"width", K.width},
+                      {"height", K.height},
+                      {"fx", K.fx},
+                      {"fy", K.fy},
+                      {"cx", K.cx},
+                      {"cy", K.cy},
                       {"source", sequence.intrinsics_source()}};
   if (const std::optional<double> scale = sequence.depth_units_per_metre())
     report["camera"]["depth_units_per_metre"] = *scale;

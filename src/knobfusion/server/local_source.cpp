@@ -12,8 +12,8 @@ namespace kf::server {
 LocalSource::LocalSource(ServerContext& ctx, std::unique_ptr<Sequence> sequence,
                          const std::string& record_dir)
     : ctx_(ctx), sequence_(std::move(sequence)) {
-  if (auto why = ctx_.session.acquire_producer(sequence_->intrinsics(),
-                                               "source " + sequence_->name()))
+  if (auto why =
+          ctx_.session.acquire_producer(sequence_->intrinsics(), "source " + sequence_->name()))
     throw Error(fmt::format("serve --source {}: {}", sequence_->name(), *why));
   if (!record_dir.empty()) recorder_.emplace(record_dir, sequence_->intrinsics());
   log_event("source {}: feeding the session, camera {}", sequence_->name(),
@@ -66,8 +66,7 @@ void LocalSource::feed() {
   if (ctx_.stopping) ended = "the server is stopping";
   ctx_.session.release_producer();
   log_event("source {}: {} frames fed ({} load errors){}; {}", sequence.name(), fed_.load(),
-            load_errors, recorder_ ? fmt::format(", {} recorded", recorder_->frames()) : "",
-            ended);
+            load_errors, recorder_ ? fmt::format(", {} recorded", recorder_->frames()) : "", ended);
 }
 
 }  // namespace kf::server

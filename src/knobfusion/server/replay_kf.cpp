@@ -147,7 +147,8 @@ ReplaySummary replay_kf(const Sequence& sequence, const ReplayOptions& o) {
   };
 
   // SAVE may take a while on the server (the whole map is written): wait long enough.
-  const double last_timeout_s = o.save_map ? std::max(o.result_timeout_s, 120.0) : o.result_timeout_s;
+  const double last_timeout_s =
+      o.save_map ? std::max(o.result_timeout_s, 120.0) : o.result_timeout_s;
   auto keep_saved = [&](const Message& m) {
     if (m.header.type != MessageType::kSaved) return;
     Parsed<Saved> saved = parse_saved(m.payload);

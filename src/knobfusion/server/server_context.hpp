@@ -32,9 +32,9 @@ struct ServerOptions {
   int max_connections = 16;      // producer-port connections at once (including refused ones)
   int max_viewers = 32;
   SessionOptions session;
-  std::string source;         // serve --source: a camera or sequence fed inside the process
+  std::string source;  // serve --source: a camera or sequence fed inside the process
   DatasetOptions source_dataset;
-  std::string record_dir;     // with source: record what it feeds
+  std::string record_dir;  // with source: record what it feeds
 };
 
 class ServerContext {

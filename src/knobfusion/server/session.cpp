@@ -226,9 +226,8 @@ std::string Session::finish(const nlohmann::json& server_stats) {
   if (!options_.save_map_path.empty()) {
     try {
       const SavedMap saved = save_map_locked();
-      report["map_file"] = {{"path", saved.path},
-                            {"bytes", saved.file_bytes},
-                            {"frames", saved.frames}};
+      report["map_file"] = {
+          {"path", saved.path}, {"bytes", saved.file_bytes}, {"frames", saved.frames}};
     } catch (const std::exception& e) {  // the other outputs are still written
       log_event("session: the map was not saved: {}", e.what());
       report["map_file"] = {{"path", options_.save_map_path}, {"error", e.what()}};

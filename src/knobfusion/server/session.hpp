@@ -28,8 +28,8 @@ struct SessionOptions {
   std::size_t queue_capacity = 2;
   std::string out_dir = "out/serve";
   OutputOptions outputs;
-  std::string save_map_path;  // written on finish() and on save requests; empty: never
-  std::string load_map_path;  // the map the session starts from; empty: an empty map
+  std::string save_map_path;         // written on finish() and on save requests; empty: never
+  std::string load_map_path;         // the map the session starts from; empty: an empty map
   std::optional<Pose> initial_pose;  // with load_map_path; else the map's last pose
 };
 
@@ -108,7 +108,7 @@ class Session {
   DeviceRegistry devices_;  // the OpenCL devices of the session's backends
   ViewerHub& hub_;
   BoundedQueue<QueuedFrame> queue_;
-  std::mutex pipeline_mutex_;  // the worker's frames against save_map()
+  std::mutex pipeline_mutex_;           // the worker's frames against save_map()
   std::unique_ptr<Pipeline> pipeline_;  // built by the first producer
   PinholeIntrinsics K_;
   std::mutex producer_mutex_;

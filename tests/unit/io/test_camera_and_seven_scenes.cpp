@@ -34,8 +34,8 @@ TEST(CameraFlag, ParsesFourOrFiveNumbers) {
   EXPECT_FALSE(c.depth_scale);
   EXPECT_EQ(c.width, 0);
   EXPECT_EQ(parse_camera_flag("1,2,3,4,1000").depth_scale.value(), 1000.0);
-  for (const char* bad : {"", "1,2,3", "1,2,3,4,5,6", "1,2,x,4", "1,,3,4", "-1,2,3,4",
-                          "1,2,3,4,0", "1,2,3,4,nan", "1,2,3,4 "}) {
+  for (const char* bad : {"", "1,2,3", "1,2,3,4,5,6", "1,2,x,4", "1,,3,4", "-1,2,3,4", "1,2,3,4,0",
+                          "1,2,3,4,nan", "1,2,3,4 "}) {
     try {
       parse_camera_flag(bad);
       ADD_FAILURE() << "accepted '" << bad << "'";
@@ -119,8 +119,8 @@ std::string write_seven_scenes(const fs::path& folder, int frames, bool poses = 
     write_png_gray16(stem + ".depth.png", d);
     write_png_rgb8(stem + ".color.png", test::pattern_color(8, 6, i));
     if (poses)
-      test::write_text(stem + ".pose.txt", fmt::format("1 0 0 {}\n0 1 0 0\n0 0 1 0\n0 0 0 1\n",
-                                                       0.1 * i));
+      test::write_text(stem + ".pose.txt",
+                       fmt::format("1 0 0 {}\n0 1 0 0\n0 0 1 0\n0 0 0 1\n", 0.1 * i));
   }
   test::write_text((folder / "camera.json").string(),
                    R"({"fx": 5.85, "fy": 5.85, "cx": 3.5, "cy": 2.5})");

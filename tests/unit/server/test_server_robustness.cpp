@@ -241,8 +241,9 @@ TEST_F(ServerRobustness, AProducerThatDoesNotReadIsStillFusedAndItsResultsCounte
     send_bytes(s, encode_frame(frame, i, {}));
   }
   // The session went on: every frame reached the worker while the client read nothing.
-  for (int i = 0; i < 1000 && server_->session().frames_processed() +
-                                      server_->session().frames_dropped() < kFrames;
+  for (int i = 0;
+       i < 1000 &&
+       server_->session().frames_processed() + server_->session().frames_dropped() < kFrames;
        ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_EQ(server_->session().frames_processed() + server_->session().frames_dropped(), kFrames);
