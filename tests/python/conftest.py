@@ -32,3 +32,16 @@ def kf_binary() -> pathlib.Path:
 @pytest.fixture
 def shared_data() -> pathlib.Path:
     return data_dir()
+
+
+def fr1_path() -> pathlib.Path:
+    """fr1/xyz in the shared data; skips the test when it is not there."""
+    path = data_dir() / "tum_fr1_xyz"
+    if not (path / "depth.txt").exists():
+        pytest.skip(f"fr1/xyz not found at {path}")
+    return path
+
+
+@pytest.fixture
+def fr1() -> pathlib.Path:
+    return fr1_path()

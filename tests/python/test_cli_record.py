@@ -3,8 +3,11 @@ replays to the same trajectory; the live OpenNI2 source without a camera fails w
 never a crash."""
 import json
 import subprocess
+import time
 
 import numpy as np
+
+from server_util import ServeProcess
 
 SYNTHETIC = "synthetic:frames=30,noise=none"
 
@@ -52,8 +55,6 @@ def test_the_live_camera_without_a_device_is_a_clear_error(kf_binary, tmp_path):
 
 
 def test_serve_feeds_itself_from_a_source_and_records_it(kf_binary, tmp_path):
-    from server_util import ServeProcess
-    import time
     rec = tmp_path / "rec"
     serve = ServeProcess(kf_binary, tmp_path / "served", "--no-mesh", "--source",
                          "synthetic:frames=30,noise=none", "--record", str(rec))

@@ -8,10 +8,7 @@ import pytest
 import knobfusion as kf
 
 
-def test_camera_argument_and_camera_json(shared_data, tmp_path):
-    fr1 = shared_data / "tum_fr1_xyz"
-    if not (fr1 / "depth.txt").exists():
-        pytest.skip(f"fr1/xyz not found at {fr1}")
+def test_camera_argument_and_camera_json(fr1, tmp_path):
     assert kf.open_dataset(fr1).intrinsics_source == "preset ros-default"
     d = kf.open_dataset(fr1, camera="500,501,320,240")
     assert d.intrinsics_source == "--camera 500,501,320,240"

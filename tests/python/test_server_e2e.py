@@ -5,21 +5,12 @@ import signal
 import subprocess
 
 import numpy as np
-import pytest
 
 from server_util import ServeProcess, free_udp_port, load_trajectory, read_latency_csv
 
 FRAMES = 100
 IMAGE_320x240 = 320 * 240 * 4
 IMAGE_TABLET = 320 * 180 * 4
-
-
-@pytest.fixture
-def fr1(shared_data):
-    path = shared_data / "tum_fr1_xyz"
-    if not (path / "depth.txt").exists():
-        pytest.skip(f"fr1/xyz not found at {path}")
-    return path
 
 
 def run(cmd, **kw):

@@ -6,21 +6,12 @@ import signal
 import subprocess
 
 import numpy as np
-import pytest
 
 from server_util import ServeProcess, load_trajectory
 
 
 def run(cmd, timeout=300):
     return subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=timeout)
-
-
-@pytest.fixture
-def fr1(shared_data):
-    path = shared_data / "tum_fr1_xyz"
-    if not (path / "depth.txt").exists():
-        pytest.skip(f"fr1/xyz not found at {path}")
-    return path
 
 
 def stream(kf_binary, serve, source, *args):

@@ -14,7 +14,6 @@ import time
 import urllib.request
 
 import numpy as np
-import pytest
 
 from server_util import ServeProcess, load_trajectory, read_latency_csv
 

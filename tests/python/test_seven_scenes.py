@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from conftest import data_dir
+from conftest import fr1_path
 
 FRAMES = 100
 ROS_DEFAULT = "525,525,319.5,239.5"  # fr1's depth is registered to this camera
@@ -49,9 +49,7 @@ def lay_out_as_seven_scenes(fr1, folder):
 
 @pytest.fixture(scope="module")
 def seven_scenes(tmp_path_factory):
-    fr1 = data_dir() / "tum_fr1_xyz"
-    if not (fr1 / "depth.txt").exists():
-        pytest.skip(f"fr1/xyz not found at {fr1}")
+    fr1 = fr1_path()
     folder = tmp_path_factory.mktemp("7scenes") / "seq-01"
     lay_out_as_seven_scenes(fr1, folder)
     return fr1, folder
