@@ -17,6 +17,7 @@ class FedFrames : public Sequence {
   RgbdFrame load(std::size_t index) const override;  // throws: fed frames are not kept
   const Trajectory* ground_truth() const override { return nullptr; }
   std::optional<Pose> ground_truth_pose(std::size_t) const override { return std::nullopt; }
+  std::string intrinsics_source() const override { return "the producer's camera"; }
 
  private:
   std::string name_;
