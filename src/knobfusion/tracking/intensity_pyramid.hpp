@@ -1,0 +1,37 @@
+#pragma once
+// The intensity images the photometric term (shared/photometric.h) reads, built once per frame:
+// per level the intensity in [0, 1] (-1 where there is none) and its gradient per pixel, on the
+// same levels as the depth pyramid.
+#include <vector>
+
+#include "knobfusion/core/image.hpp"
+
+namespace kf {
+
+using IntensityImage = Image<float>;
+
+struct IntensityLevel {
+  IntensityImage intensity;       // [0, 1]; -1: no intensity
+  IntensityImage grad_x, grad_y;  // per pixel; 0 where a neighbour has no intensity
+};
+
+struct IntensityPyramid {
+  std::vector<IntensityLevel> levels;  // [0] = finest
+};
+
+// Luma of 8-bit RGB (ITU-R BT.601: 0.299 R + 0.587 G + 0.114 B), scaled to [0, 1].
+IntensityImage intensity_of(const ColorImage& color);
+
+// Halves an intensity image: the mean of a 2x2 block, -1 unless all four have intensity.
+IntensityImage downsample_intensity(const IntensityImage& intensity);
+
+// Central differences (I(x+1) - I(x-1)) / 2 and likewise in y; 0 on the border and where a
+// neighbour has no intensity.
+void intensity_gradients(const IntensityImage& intensity, IntensityImage& grad_x,
+                         IntensityImage& grad_y);
+
+// Level 0 from `color`, then num_levels - 1 halvings, each with its gradients (their buffers
+// reused when `out` already holds images of the right size).
+void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out);
+
+}  // namespace kf

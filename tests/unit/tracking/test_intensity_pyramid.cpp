@@ -1,0 +1,58 @@
+// tracking/intensity_pyramid: luma, halving with holes, central-difference gradients.
+#include <gtest/gtest.h>
+
+#include "knobfusion/tracking/intensity_pyramid.hpp"
+
+namespace kf {
+namespace {
+
+TEST(IntensityPyramid, LumaOfRgb) {
+  ColorImage c(2, 1);
+  c.at(0, 0) = {255, 255, 255};
+  c.at(1, 0) = {255, 0, 0};
+  const IntensityImage i = intensity_of(c);
+  EXPECT_NEAR(i.at(0, 0), 1.0f, 1e-6f);
+  EXPECT_NEAR(i.at(1, 0), 0.299f, 1e-6f);
+}
+
+TEST(IntensityPyramid, HalvingAveragesAndKeepsHoles) {
+  IntensityImage i(4, 2, 0.5f);
+  i.at(0, 0) = 0.1f, i.at(1, 0) = 0.3f, i.at(0, 1) = 0.5f, i.at(1, 1) = 0.7f;
+  i.at(3, 1) = -1.0f;
+  const IntensityImage h = downsample_intensity(i);
+  ASSERT_EQ(h.width(), 2);
+  ASSERT_EQ(h.height(), 1);
+  EXPECT_FLOAT_EQ(h.at(0, 0), 0.4f);
+  EXPECT_FLOAT_EQ(h.at(1, 0), -1.0f);
+}
+
+TEST(IntensityPyramid, GradientsOfARampAndNextToHoles) {
+  IntensityImage ramp(6, 5);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 6; ++x) ramp.at(x, y) = 0.1f + 0.02f * x - 0.03f * y;
+  ramp.at(4, 2) = -1.0f;
+  IntensityImage gx, gy;
+  intensity_gradients(ramp, gx, gy);
+  EXPECT_NEAR(gx.at(2, 2), 0.02f, 1e-6f);
+  EXPECT_NEAR(gy.at(2, 2), -0.03f, 1e-6f);
+  EXPECT_EQ(gx.at(3, 2), 0.0f);  // its right neighbour has no intensity
+  EXPECT_EQ(gx.at(0, 2), 0.0f);  // border
+  EXPECT_EQ(gy.at(2, 4), 0.0f);
+}
+
+TEST(IntensityPyramid, LevelsHalveAndReuseBuffers) {
+  ColorImage c(16, 8, {100, 150, 200});
+  IntensityPyramid p;
+  build_intensity_pyramid(c, 3, p);
+  ASSERT_EQ(p.levels.size(), 3u);
+  EXPECT_EQ(p.levels[2].intensity.width(), 4);
+  EXPECT_EQ(p.levels[2].grad_x.height(), 2);
+  EXPECT_NEAR(p.levels[2].intensity.at(1, 1), (0.299f * 100 + 0.587f * 150 + 0.114f * 200) / 255,
+              1e-5f);
+  const float* grad_buffer = p.levels[0].grad_x.data();
+  build_intensity_pyramid(c, 3, p);
+  EXPECT_EQ(p.levels[0].grad_x.data(), grad_buffer);
+}
+
+}  // namespace
+}  // namespace kf
