@@ -164,13 +164,7 @@ KF_FN int kf_icp_point_term(kf_float3 p_C, kf_float4 n_C, kf_pose T_W_C, kf_pose
   const kf_float3 n_Cm = kf_f3(T_W_C.m[0] * n_W.x + T_W_C.m[4] * n_W.y + T_W_C.m[8] * n_W.z,
                                T_W_C.m[1] * n_W.x + T_W_C.m[5] * n_W.y + T_W_C.m[9] * n_W.z,
                                T_W_C.m[2] * n_W.x + T_W_C.m[6] * n_W.y + T_W_C.m[10] * n_W.z);
-  const kf_float3 pxn = kf_cross3(p_C, n_Cm);
-  J[0] = n_Cm.x;
-  J[1] = n_Cm.y;
-  J[2] = n_Cm.z;
-  J[3] = pxn.x;
-  J[4] = pxn.y;
-  J[5] = pxn.z;
+  kf_point_update_jacobian(p_C, n_Cm, J);
   *r = kf_dot3(n_W, diff);
   const float w = kf_icp_point_weight(params, *r, p_C.z);
   if (w <= 0.0f) return 0;

@@ -22,26 +22,25 @@ typedef struct {
   float min_gradient_sq;  /* |grad I_V|^2 below this carries no information: no term */
 } kf_photometric_params;
 
-/* Bilinear lookup of a scalar image at (u, v); 0 when any of the 4 samples is negative (an
- * image marks pixels without intensity, e.g. where the model has no surface, by -1). */
-KF_FN int kf_sample_bilinear_scalar(KF_GLOBAL const float* image, int width, float u, float v,
-                                    float* out) {
-  const int x0 = (int)KF_FLOOR(u), y0 = (int)KF_FLOOR(v);
-  const float ax = u - (float)x0, ay = v - (float)y0;
-  const float a = image[x0 + y0 * width], b = image[x0 + 1 + y0 * width];
-  const float c = image[x0 + (y0 + 1) * width], d = image[x0 + 1 + (y0 + 1) * width];
-  if (a < 0.0f || b < 0.0f || c < 0.0f || d < 0.0f) return 0;
-  *out = (1.0f - ay) * ((1.0f - ax) * a + ax * b) + ay * ((1.0f - ax) * c + ax * d);
-  return 1;
-}
-
-/* Bilinear lookup without a validity test (gradient images are signed). */
-KF_FN float kf_bilinear_signed(KF_GLOBAL const float* image, int width, float u, float v) {
+/* Bilinear lookup of a scalar image at (u, v) (gradient images are signed: no validity test). */
+KF_FN float kf_bilinear_scalar(KF_GLOBAL const float* image, int width, float u, float v) {
   const int x0 = (int)KF_FLOOR(u), y0 = (int)KF_FLOOR(v);
   const float ax = u - (float)x0, ay = v - (float)y0;
   const float a = image[x0 + y0 * width], b = image[x0 + 1 + y0 * width];
   const float c = image[x0 + (y0 + 1) * width], d = image[x0 + 1 + (y0 + 1) * width];
   return (1.0f - ay) * ((1.0f - ax) * a + ax * b) + ay * ((1.0f - ax) * c + ax * d);
+}
+
+/* The same for an intensity image, which marks pixels without intensity (e.g. where the model
+ * has no surface) by -1: 0 when any of the 4 samples is negative. */
+KF_FN int kf_sample_intensity(KF_GLOBAL const float* image, int width, float u, float v,
+                              float* out) {
+  const int x0 = (int)KF_FLOOR(u), y0 = (int)KF_FLOOR(v);
+  if (image[x0 + y0 * width] < 0.0f || image[x0 + 1 + y0 * width] < 0.0f ||
+      image[x0 + (y0 + 1) * width] < 0.0f || image[x0 + 1 + (y0 + 1) * width] < 0.0f)
+    return 0;
+  *out = kf_bilinear_scalar(image, width, u, v);
+  return 1;
 }
 
 /* The term of point p_C (intensity_C >= 0) against the reference view V (its inverse pose
@@ -60,9 +59,9 @@ KF_FN int kf_photometric_term(kf_float3 p_C, float intensity_C, kf_pose T_W_C, k
   if (!(u >= 0.0f && v >= 0.0f && u <= (float)(K_V.width - 2) && v <= (float)(K_V.height - 2)))
     return 0;
   float intensity_V_at;
-  if (!kf_sample_bilinear_scalar(intensity_V, K_V.width, u, v, &intensity_V_at)) return 0;
-  const float gx = kf_bilinear_signed(grad_x_V, K_V.width, u, v);
-  const float gy = kf_bilinear_signed(grad_y_V, K_V.width, u, v);
+  if (!kf_sample_intensity(intensity_V, K_V.width, u, v, &intensity_V_at)) return 0;
+  const float gx = kf_bilinear_scalar(grad_x_V, K_V.width, u, v);
+  const float gy = kf_bilinear_scalar(grad_y_V, K_V.width, u, v);
   if (gx * gx + gy * gy < params.min_gradient_sq) return 0;
   const float residual = intensity_V_at - intensity_C;
   if (KF_FABS(residual) > params.max_abs_residual) return 0;
@@ -76,13 +75,7 @@ KF_FN int kf_photometric_term(kf_float3 p_C, float intensity_C, kf_pose T_W_C, k
   const kf_float3 a = kf_f3(T_W_C.m[0] * g_W.x + T_W_C.m[4] * g_W.y + T_W_C.m[8] * g_W.z,
                             T_W_C.m[1] * g_W.x + T_W_C.m[5] * g_W.y + T_W_C.m[9] * g_W.z,
                             T_W_C.m[2] * g_W.x + T_W_C.m[6] * g_W.y + T_W_C.m[10] * g_W.z);
-  const kf_float3 pxa = kf_cross3(p_C, a);
-  J[0] = a.x;
-  J[1] = a.y;
-  J[2] = a.z;
-  J[3] = pxa.x;
-  J[4] = pxa.y;
-  J[5] = pxa.z;
+  kf_point_update_jacobian(p_C, a, J);
   *r = residual;
   return 1;
 }

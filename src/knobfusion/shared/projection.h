@@ -25,4 +25,15 @@ KF_FN int kf_pixel_inside(kf_intrinsics K, float u, float v) {
   return (int)(u + 0.5f) + (int)(v + 0.5f) * K.width;
 }
 
+/* The Jacobian of a residual whose change under the camera-frame update xi = (v, w) of the
+ * point p_C is a^T (v + w x p_C): J = [a, p_C x a] (the ICP and photometric terms). */
+KF_FN void kf_point_update_jacobian(kf_float3 p_C, kf_float3 a, float* J) {
+  J[0] = a.x;
+  J[1] = a.y;
+  J[2] = a.z;
+  J[3] = p_C.y * a.z - p_C.z * a.y;
+  J[4] = p_C.z * a.x - p_C.x * a.z;
+  J[5] = p_C.x * a.y - p_C.y * a.x;
+}
+
 #endif /* KF_SHARED_PROJECTION_H */
