@@ -168,10 +168,6 @@ class Openni2Sequence : public Sequence {
 
 }  // namespace
 
-bool openni2_available() {
-  return true;
-}
-
 std::unique_ptr<Sequence> open_openni2(const std::string& input, const DatasetOptions& options,
                                        std::size_t max_frames) {
   return std::make_unique<Openni2Sequence>(input, options, max_frames);

@@ -15,8 +15,6 @@ namespace kf {
 inline constexpr const char* kOpenni2Scheme = "openni2://";
 
 bool is_openni2_input(const std::string& input);
-// True when this build has the OpenNI2 source (libopenni2-dev found at configure time).
-bool openni2_available();
 
 // Throws kf::Error saying what is missing: a build without OpenNI2, no device connected, a
 // device without a depth stream.

@@ -4,10 +4,6 @@
 
 namespace kf {
 
-bool openni2_available() {
-  return false;
-}
-
 std::unique_ptr<Sequence> open_openni2(const std::string& input, const DatasetOptions&,
                                        std::size_t) {
   throw Error(input +

@@ -33,7 +33,7 @@ void LocalSource::feed() {
   const Sequence& sequence = *sequence_;
   Stopwatch clock;
   double first_timestamp_s = 0;
-  std::size_t load_errors = 0;
+  std::size_t fed = 0, load_errors = 0;
   std::string ended = "the sequence ended";
   for (std::size_t i = 0; i < sequence.size() && !ctx_.stopping; ++i) {
     RgbdFrame frame;
@@ -61,12 +61,12 @@ void LocalSource::feed() {
       recorder_.reset();
     }
     ctx_.session.submit({std::move(frame), i, Clock::now(), nullptr});
-    ++fed_;
+    ++fed;
   }
   if (ctx_.stopping) ended = "the server is stopping";
   ctx_.session.release_producer();
-  log_event("source {}: {} frames fed ({} load errors){}; {}", sequence.name(), fed_.load(),
-            load_errors, recorder_ ? fmt::format(", {} recorded", recorder_->frames()) : "", ended);
+  log_event("source {}: {} frames fed ({} load errors){}; {}", sequence.name(), fed, load_errors,
+            recorder_ ? fmt::format(", {} recorded", recorder_->frames()) : "", ended);
 }
 
 }  // namespace kf::server

@@ -3,7 +3,6 @@
 // producer slot and feeds it the frames of a live camera (openni2://) or a recorded sequence
 // at the sequence's own rate, optionally recording them (--record), until the sequence ends or
 // the server stops. Frames go through the same drop-oldest queue as a network producer's.
-#include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,7 +26,6 @@ class LocalSource {
 
   // Waits for the feeding thread (it ends on its own once ctx.stopping is set).
   void join();
-  std::size_t frames_fed() const { return fed_.load(); }
 
  private:
   void feed();
@@ -35,7 +33,6 @@ class LocalSource {
   ServerContext& ctx_;
   std::unique_ptr<Sequence> sequence_;
   std::optional<TumRecorder> recorder_;
-  std::atomic<std::size_t> fed_{0};
   std::thread thread_;
 };
 
