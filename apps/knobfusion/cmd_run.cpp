@@ -62,7 +62,7 @@ void execute(RunCommand& cmd) {
   apply_simd_option(cmd.simd);
   const PipelineConfig config = cmd.settings.resolve();
   cmd.dataset.half_resolution = !cmd.full_resolution;
-  cmd.dataset.load_color = config.fuse_color;
+  cmd.dataset.load_color = config.fuse_color || config.icp.use_color;
   cmd.outputs.mesh = !cmd.no_mesh;
 
   if (is_openni2_input(cmd.input) && cmd.frames == 0)

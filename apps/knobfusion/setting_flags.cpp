@@ -188,6 +188,30 @@ void SettingFlags::add_to(CLI::App* app) {
               d.icp.min_condition,
               [](PipelineConfig& c, const double& v) { c.icp.min_condition = v; });
 
+  add<std::string>(icp, "--track",
+                   "depth (point-to-plane ICP) or rgbd (ICP plus the photometric term against "
+                   "the previous frame; needs colour)",
+                   d.icp.use_color ? "rgbd" : "depth",
+                   [](PipelineConfig& c, const std::string& v) { c.icp.use_color = v == "rgbd"; });
+  bindings_.back().option->check(CLI::IsMember({"depth", "rgbd"}));
+  add<double>(icp, "--rgb-weight",
+              "rgbd: weight of the mean squared intensity residual against ICP's (m^2)",
+              d.icp.rgb_weight, [](PipelineConfig& c, const double& v) { c.icp.rgb_weight = v; });
+  add<int>(icp, "--rgb-levels", "rgbd: the finest pyramid levels that use the photometric term",
+           d.icp.rgb_levels, [](PipelineConfig& c, const int& v) { c.icp.rgb_levels = v; });
+  add<float>(icp, "--rgb-max-residual",
+             "rgbd: an intensity difference (in [0, 1]) beyond this is an outlier",
+             d.icp.rgb_max_abs_residual,
+             [](PipelineConfig& c, const float& v) { c.icp.rgb_max_abs_residual = v; });
+  add<float>(icp, "--rgb-min-gradient",
+             "rgbd: pixels of the reference with a flatter intensity (per pixel) carry no term",
+             d.icp.rgb_min_gradient,
+             [](PipelineConfig& c, const float& v) { c.icp.rgb_min_gradient = v; });
+  add<double>(icp, "--degenerate-condition",
+              "frames.csv marks the depth-only system degenerate below this eigenvalue ratio",
+              d.icp.degenerate_condition,
+              [](PipelineConfig& c, const double& v) { c.icp.degenerate_condition = v; });
+
   auto* cast = app->add_option_group("Ray casting", "the model view ICP tracks against");
   add_switch(cast, "--no-interpolate", "nearest-voxel reads (the paper's Interpolate = 0)",
              [](PipelineConfig& c) { c.raycast.interpolate = false; });

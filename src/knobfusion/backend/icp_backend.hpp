@@ -1,6 +1,7 @@
 #pragma once
-// The ICP reduction behind one interface: for one pyramid level, the point-to-plane normal
-// equations (6x6 Hessian, gradient, residual sum, match count) at an estimate.
+// The tracking reductions behind one interface: for one pyramid level, the point-to-plane normal
+// equations (6x6 Hessian, gradient, residual sum, match count) at an estimate, and the
+// photometric ones (shared/photometric.h) in the same parameterisation.
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -11,6 +12,7 @@
 #include "knobfusion/core/image.hpp"
 #include "knobfusion/core/pose.hpp"
 #include "knobfusion/shared/icp.h"
+#include "knobfusion/shared/photometric.h"
 
 namespace kf {
 
@@ -21,6 +23,20 @@ struct NormalEquations {
   double sq_residual = 0;  // sum r^2 (unweighted, for reporting)
   long count = 0;          // accepted matches
 };
+
+// a += b (systems of disjoint pixel sets).
+inline void add_equations(NormalEquations& a, const NormalEquations& b) {
+  a.H += b.H;
+  a.g += b.g;
+  a.weighted_sq_residual += b.weighted_sq_residual;
+  a.sq_residual += b.sq_residual;
+  a.count += b.count;
+}
+
+// H from its lower triangle (sums that add the lower triangle only).
+inline void complete_symmetric(NormalEquations& eq) {
+  eq.H.triangularView<Eigen::StrictlyUpper>() = eq.H.transpose();
+}
 
 // One level's inputs: the frame's depth (and normals) and the model maps cast from view V.
 struct IcpLevelData {
@@ -34,6 +50,21 @@ struct IcpLevelData {
   // Changes whenever the images above change (a new frame or level); device backends upload
   // them only when it does. 0: unknown, upload every call.
   std::uint64_t data_version = 0;
+};
+
+// One level's photometric inputs: the frame's depth and intensity (camera K) and a reference
+// view V (pose T_W_V, camera K_V): its intensity and gradients (tracking/intensity_pyramid.hpp;
+// -1 = no intensity).
+struct PhotometricLevelData {
+  const DepthImage* depth_m = nullptr;
+  const Image<float>* intensity = nullptr;
+  PinholeIntrinsics K;
+  const Image<float>* intensity_V = nullptr;
+  const Image<float>* grad_x_V = nullptr;
+  const Image<float>* grad_y_V = nullptr;
+  PinholeIntrinsics K_V;
+  Pose T_W_V = Pose::Identity();
+  std::uint64_t data_version = 0;  // as IcpLevelData's
 };
 
 struct IcpPassSettings {
@@ -50,6 +81,10 @@ class IcpBackend {
   // are unspecified (a backend may skip them).
   virtual NormalEquations compute(const IcpLevelData& level, const Pose& T_W_C,
                                   const IcpPassSettings& settings) = 0;
+  // The photometric normal equations at estimate T_W_C (all 6 DoF; count = terms).
+  virtual NormalEquations compute_photometric(const PhotometricLevelData& level,
+                                              const Pose& T_W_C,
+                                              const kf_photometric_params& params) = 0;
   // Device time of every kernel launch so far, and the kernel's cost (empty on the CPU).
   virtual KernelReport kernel_report() { return {}; }
 };

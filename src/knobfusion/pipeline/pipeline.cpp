@@ -43,6 +43,7 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
   if (valid_fraction < config_.min_valid_fraction)
     return skip(fmt::format("only {:.1f}% of the depth is valid", 100 * valid_fraction));
 
+  has_intensity_ = false;
   // Pose: ground truth, the first frame's start, or ICP against the last ray cast.
   if (config_.pose_source == PoseSource::kGroundTruth ||
       (!has_model_ && config_.start_at_ground_truth)) {
@@ -56,7 +57,11 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
   } else {
     ScopedStageTimer t(timings_, "track");
     build_depth_pyramid(depth, K_, config_.icp.num_levels, pyramid_);
-    result.tracking = tracker_.track(pyramid_, raycast_, initial_estimate());
+    PhotometricFrames rgb{&intensity_, &reference_intensity_,
+                          reference_T_W_C_.value_or(Pose::Identity())};
+    const bool with_rgb = build_intensity(frame, depth) && reference_T_W_C_;
+    result.tracking = tracker_.track(pyramid_, raycast_, initial_estimate(),
+                                     with_rgb ? &rgb : nullptr);
     result.tracked = result.tracking.ok;
     if (!result.tracked) return skip("tracking failed: " + result.tracking.failure);
     result.T_W_C = result.tracking.T_W_C;
@@ -69,9 +74,24 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
   }
   fuse_and_cast(depth, frame, result.T_W_C, result);
   accept_pose(result.T_W_C);
+  // This frame is the next one's photometric reference.
+  if (config_.icp.use_color && (has_intensity_ || build_intensity(frame, depth))) {
+    std::swap(intensity_, reference_intensity_);
+    reference_T_W_C_ = result.T_W_C;
+  } else {
+    reference_T_W_C_.reset();
+  }
   trajectory_.push_back({frame.timestamp_s, result.T_W_C});
   timings_.add("frame", total.elapsed_ms());
   return result;
+}
+
+bool Pipeline::build_intensity(const RgbdFrame& frame, const DepthImage& depth) {
+  has_intensity_ = config_.icp.use_color && frame.color &&
+                   frame.color->width() == depth.width() &&
+                   frame.color->height() == depth.height();
+  if (has_intensity_) build_intensity_pyramid(*frame.color, config_.icp.num_levels, intensity_);
+  return has_intensity_;
 }
 
 Pose Pipeline::initial_estimate() const {
@@ -149,6 +169,7 @@ MapFileState Pipeline::load_map(const std::string& path, const std::optional<Pos
   has_model_ = map_->map().allocated_blocks() > 0;
   last_good_T_W_C_ = start;
   forget_motion();
+  reference_T_W_C_.reset();  // no previous frame's colour: the next frame tracks on depth
   frames_ = state.frames;
   last_timestamp_s_ = state.timestamp_s;
   return state;

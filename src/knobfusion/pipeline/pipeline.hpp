@@ -63,6 +63,9 @@ class Pipeline {
   void forget_motion();
   void fuse_and_cast(const DepthImage& depth, const RgbdFrame& frame, const Pose& T_W_C,
                      FrameResult& result);
+  // RGB-D tracking: the frame's intensity pyramid into intensity_ (false when the frame has no
+  // colour of the depth's size or the tracker is depth-only).
+  bool build_intensity(const RgbdFrame& frame, const DepthImage& depth);
 
   PipelineConfig config_;
   PinholeIntrinsics K_;
@@ -73,6 +76,10 @@ class Pipeline {
   Trajectory trajectory_;
   RaycastResult raycast_;
   DepthPyramid pyramid_;
+  // The photometric term's images: this frame's, and the last fused frame's with its pose.
+  IntensityPyramid intensity_, reference_intensity_;
+  bool has_intensity_ = false;
+  std::optional<Pose> reference_T_W_C_;
   bool has_model_ = false;
   Pose last_good_T_W_C_ = Pose::Identity();
   // The good pose before last_good_T_W_C_, for the motion prior; only set when the two are

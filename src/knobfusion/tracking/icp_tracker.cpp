@@ -38,6 +38,12 @@ void validate(const IcpTrackerConfig& c) {
   require_positive(c.quality_dist_sq_m2, "quality_dist_sq_m2");
   require_positive(c.frame_max_translation_m, "frame_max_translation_m");
   require_positive(c.frame_max_rotation_deg, "frame_max_rotation_deg");
+  require_positive(c.degenerate_condition, "degenerate_condition", true);
+  require_positive(c.rgb_weight, "rgb_weight", true);
+  require_positive(c.rgb_max_abs_residual, "rgb_max_abs_residual");
+  require_positive(c.rgb_min_gradient, "rgb_min_gradient", true);
+  if (c.rgb_levels < 0)
+    throw Error(fmt::format("ICP setting rgb_levels = {} < 0", c.rgb_levels));
 }
 
 IcpTracker::IcpTracker(IcpTrackerConfig config, IcpBackend& backend)
@@ -69,6 +75,27 @@ void limit_step(Vector6d& xi, double max_translation_m, double max_rotation_rad)
   const double r = xi.tail<3>().norm() / max_rotation_rad;
   const double worst = std::max(t, r);
   if (worst > 1.0) xi /= worst;
+}
+
+NormalEquations joint_equations(const NormalEquations& icp, const NormalEquations& photometric,
+                                double rgb_weight) {
+  NormalEquations out;
+  out.count = icp.count;
+  if (icp.count > 0) {
+    const double s = 1.0 / static_cast<double>(icp.count);
+    out.H = s * icp.H;
+    out.g = s * icp.g;
+    out.weighted_sq_residual = s * icp.weighted_sq_residual;
+    out.sq_residual = s * icp.sq_residual;
+  }
+  if (photometric.count > 0 && rgb_weight > 0) {
+    const double s = rgb_weight / static_cast<double>(photometric.count);
+    out.H += s * photometric.H;
+    out.g += s * photometric.g;
+    out.weighted_sq_residual += s * photometric.weighted_sq_residual;
+    out.sq_residual += s * photometric.sq_residual;
+  }
+  return out;
 }
 
 bool solve_damped(const NormalEquations& eq, double lambda, bool rotation_only, Vector6d& xi) {
@@ -151,20 +178,52 @@ IcpLevelData IcpTracker::level_data(const DepthPyramid& frame, const RaycastResu
   return data;
 }
 
-long IcpTracker::solve_level(const IcpLevelData& data, const IcpPassSettings& pass, int iterations,
-                             Pose& T_good, int& iterations_done) {
+PhotometricLevelData IcpTracker::photometric_data(const DepthPyramid& frame,
+                                                  const PhotometricFrames& rgb, int level) const {
+  const IntensityLevel& in = rgb.frame->levels[level];
+  const IntensityLevel& ref = rgb.reference->levels[level];
+  PhotometricLevelData data;
+  data.depth_m = &frame.levels[level].depth_m;
+  data.intensity = &in.intensity;
+  data.K = frame.levels[level].K;
+  data.intensity_V = &ref.intensity;
+  data.grad_x_V = &ref.grad_x;
+  data.grad_y_V = &ref.grad_y;
+  data.K_V = data.K;
+  data.T_W_V = rgb.T_W_V;
+  static std::atomic<std::uint64_t> next_version{1};
+  data.data_version = next_version++;
+  return data;
+}
+
+kf_photometric_params IcpTracker::photometric_params() const {
+  return {config_.rgb_max_abs_residual, config_.rgb_min_gradient * config_.rgb_min_gradient};
+}
+
+long IcpTracker::solve_level(const IcpLevelData& data, const PhotometricLevelData* photometric,
+                             const IcpPassSettings& pass, int iterations, Pose& T_good,
+                             int& iterations_done, long& photometric_terms) {
   double lambda = config_.lm_initial_lambda, f_good = 1e30;
   long count_good = 0;
   NormalEquations eq_good;
   Pose T = T_good;
+  const kf_photometric_params rgb_params = photometric_params();
   for (int it = 0; it < iterations; ++it) {
     ++iterations_done;
-    const NormalEquations eq = backend_.compute(data, T, pass);
+    NormalEquations eq = backend_.compute(data, T, pass);
     if (eq.count < 6) break;
+    long terms = 0;
+    if (photometric != nullptr) {
+      const NormalEquations rgb = backend_.compute_photometric(*photometric, T, rgb_params);
+      terms = rgb.count;
+      eq = joint_equations(eq, rgb, config_.rgb_weight);
+    }
     // InfiniTAM's cost, the mean residual over the matches; a step that loses a tenth of the
     // matches counts as worse too, or a wild rotation at a coarse level could "improve" the
-    // mean by pushing points out of the gate.
-    const double f = eq.weighted_sq_residual / static_cast<double>(eq.count);
+    // mean by pushing points out of the gate. (The joint system holds means already.)
+    const double f = photometric != nullptr
+                         ? eq.weighted_sq_residual
+                         : eq.weighted_sq_residual / static_cast<double>(eq.count);
     if (f > f_good || eq.count < count_good * 9 / 10) {
       // The last step raised the error: back to the good pose, damp more.
       lambda = std::max(lambda * 10.0, 1e-4);
@@ -173,6 +232,7 @@ long IcpTracker::solve_level(const IcpLevelData& data, const IcpPassSettings& pa
       f_good = f;
       count_good = eq.count;
       eq_good = eq;
+      photometric_terms = terms;
       lambda /= 10.0;
     }
     Vector6d xi;
@@ -186,7 +246,7 @@ long IcpTracker::solve_level(const IcpLevelData& data, const IcpPassSettings& pa
 }
 
 TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult& model,
-                                 const Pose& T_init) {
+                                 const Pose& T_init, const PhotometricFrames* rgb) {
   TrackingResult result;
   result.T_W_C = T_init;
   if (!is_valid_pose(T_init, 1e-4) || !is_valid_pose(model.T_W_C, 1e-4)) {
@@ -195,31 +255,61 @@ TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult&
   }
   build_model_pyramid(model);
   const int levels = std::min<int>(config_.num_levels, static_cast<int>(frame.levels.size()));
+  const bool with_rgb = config_.use_color && rgb != nullptr && rgb->frame != nullptr &&
+                        rgb->reference != nullptr &&
+                        static_cast<int>(rgb->frame->levels.size()) >= levels &&
+                        static_cast<int>(rgb->reference->levels.size()) >= levels;
   IcpLevelData finest;
+  PhotometricLevelData finest_rgb;
   for (int level = levels - 1; level >= 0; --level) {
     const int iterations =
         config_.iterations[std::min<std::size_t>(level, config_.iterations.size() - 1)];
     const IcpLevelData data = level_data(frame, model, level);
-    result.solve_matches = solve_level(data, pass_settings(level, levels), iterations, result.T_W_C,
-                                       result.iterations);
-    if (level == 0) finest = data;
+    const bool rgb_here = with_rgb && level < config_.rgb_levels;
+    PhotometricLevelData rgb_data;
+    if (rgb_here) rgb_data = photometric_data(frame, *rgb, level);
+    result.solve_matches =
+        solve_level(data, rgb_here ? &rgb_data : nullptr, pass_settings(level, levels), iterations,
+                    result.T_W_C, result.iterations, result.photometric_terms);
+    if (level == 0) {
+      finest = data;
+      finest_rgb = rgb_data;
+    }
   }
+  if (!(with_rgb && config_.rgb_levels > 0)) result.photometric_terms = 0;
   // The quality pass reuses the finest level's images (same data_version: no new upload).
   const NormalEquations quality =
       backend_.compute(finest, result.T_W_C, quality_settings(pass_settings(0, levels)));
   long valid = 0;
   for (float d : frame.levels[0].depth_m.pixels()) valid += d > 0;
-  check_quality(quality, valid, T_init, result);
+  if (result.photometric_terms > 0) {
+    const NormalEquations joint = joint_equations(
+        quality, backend_.compute_photometric(finest_rgb, result.T_W_C, photometric_params()),
+        config_.rgb_weight);
+    check_quality(quality, &joint, valid, T_init, result);
+  } else {
+    check_quality(quality, nullptr, valid, T_init, result);
+  }
   return result;
 }
 
-void IcpTracker::check_quality(const NormalEquations& eq, long valid_pixels, const Pose& T_init,
+namespace {
+// Smallest over largest eigenvalue (0 when the largest is not positive).
+double eigenvalue_ratio(const Eigen::Matrix<double, 6, 6>& H) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(H);
+  const double lo = eig.eigenvalues().minCoeff(), hi = eig.eigenvalues().maxCoeff();
+  return hi > 0 ? lo / hi : 0.0;
+}
+}  // namespace
+
+void IcpTracker::check_quality(const NormalEquations& eq, const NormalEquations* joint,
+                               long valid_pixels, const Pose& T_init,
                                TrackingResult& result) const {
   result.inlier_ratio = valid_pixels > 0 ? static_cast<double>(eq.count) / valid_pixels : 0.0;
   result.residual_rms_m = eq.count > 0 ? std::sqrt(eq.sq_residual / eq.count) : 0.0;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(eq.H);
-  const double lo = eig.eigenvalues().minCoeff(), hi = eig.eigenvalues().maxCoeff();
-  result.condition = hi > 0 ? lo / hi : 0.0;
+  result.icp_condition = eigenvalue_ratio(eq.H);
+  result.depth_degenerate = result.icp_condition < config_.degenerate_condition;
+  result.condition = joint != nullptr ? eigenvalue_ratio(joint->H) : result.icp_condition;
   const Pose step = T_init.inverse() * result.T_W_C;
   const double step_deg = rotation_angle_rad(step) * 180.0 / M_PI;
   result.ok = false;

@@ -10,6 +10,7 @@
 #include "knobfusion/core/pose.hpp"
 #include "knobfusion/shared/icp.h"
 #include "knobfusion/tracking/depth_pyramid.hpp"
+#include "knobfusion/tracking/intensity_pyramid.hpp"
 
 namespace kf {
 
@@ -65,6 +66,27 @@ struct IcpTrackerConfig {
   // A frame whose estimate moved further than this from its initial pose fails.
   double frame_max_translation_m = 0.3;
   double frame_max_rotation_deg = 30.0;
+  // The depth-only system is reported degenerate (frames.csv) when its eigenvalue ratio is
+  // below this: some motion is barely constrained by the geometry (a wall, a floor, a corridor).
+  double degenerate_condition = 1e-5;
+
+  // RGB-D tracking (--track rgbd): the photometric term of shared/photometric.h against the
+  // previous tracked frame's intensity (docs/tracking.md says why not the model's), added to
+  // ICP's as  E = mean ICP r^2 + rgb_weight * mean photometric r^2  on the finest rgb_levels
+  // levels. Needs colour at the depth's size; a frame without it is tracked on depth alone.
+  bool use_color = false;
+  double rgb_weight = 1e-3;  // m^2 per squared intensity unit (intensity in [0, 1])
+  int rgb_levels = 5;
+  float rgb_max_abs_residual = 0.3f;  // an intensity difference beyond this is an outlier
+  float rgb_min_gradient = 0.005f;    // per pixel: flatter texture carries no term
+};
+
+// The photometric inputs of one frame: its intensity pyramid (the depth pyramid's levels) and
+// the reference's (the previous tracked frame's, taken at pose T_W_V with the same camera).
+struct PhotometricFrames {
+  const IntensityPyramid* frame = nullptr;
+  const IntensityPyramid* reference = nullptr;
+  Pose T_W_V = Pose::Identity();
 };
 
 struct TrackingResult {
@@ -73,7 +95,10 @@ struct TrackingResult {
   std::string failure;  // why not ok
   double inlier_ratio = 0;
   double residual_rms_m = 0;
-  double condition = 0;
+  double condition = 0;      // eigenvalue ratio of the system the estimate was gated on
+  double icp_condition = 0;  // of the depth-only system at the estimate
+  bool depth_degenerate = false;  // icp_condition < degenerate_condition
+  long photometric_terms = 0;     // in the finest photometric solve (0: depth only)
   long solve_matches = 0;  // matches of nonzero weight in the accepted finest-level system
   int iterations = 0;
 };
@@ -82,8 +107,10 @@ class IcpTracker {
  public:
   IcpTracker(IcpTrackerConfig config, IcpBackend& backend);
 
-  // Aligns `frame` to the model maps `model` (cast from model.T_W_C), starting at T_init.
-  TrackingResult track(const DepthPyramid& frame, const RaycastResult& model, const Pose& T_init);
+  // Aligns `frame` to the model maps `model` (cast from model.T_W_C), starting at T_init; with
+  // `rgb` (and config().use_color) jointly with the photometric term.
+  TrackingResult track(const DepthPyramid& frame, const RaycastResult& model, const Pose& T_init,
+                       const PhotometricFrames* rgb = nullptr);
 
   const IcpTrackerConfig& config() const { return config_; }
 
@@ -95,10 +122,16 @@ class IcpTracker {
   IcpLevelData level_data(const DepthPyramid& frame, const RaycastResult& model, int level) const;
   // Levenberg-Marquardt at one level from T_good, which ends at the last accepted estimate;
   // returns the match count of the accepted system (0 when none was accepted).
-  long solve_level(const IcpLevelData& data, const IcpPassSettings& pass, int iterations,
-                   Pose& T_good, int& iterations_done);
-  void check_quality(const NormalEquations& eq, long valid_pixels, const Pose& T_init,
-                     TrackingResult& result) const;
+  // With `photometric`, the joint system (joint_equations).
+  long solve_level(const IcpLevelData& data, const PhotometricLevelData* photometric,
+                   const IcpPassSettings& pass, int iterations, Pose& T_good, int& iterations_done,
+                   long& photometric_terms);
+  PhotometricLevelData photometric_data(const DepthPyramid& frame, const PhotometricFrames& rgb,
+                                        int level) const;
+  kf_photometric_params photometric_params() const;
+  // `joint`: the system the condition gate reads (the ICP one alone when null).
+  void check_quality(const NormalEquations& eq, const NormalEquations* joint, long valid_pixels,
+                     const Pose& T_init, TrackingResult& result) const;
 
   IcpTrackerConfig config_;
   IcpBackend& backend_;
@@ -111,6 +144,12 @@ void validate(const IcpTrackerConfig& config);
 
 std::string robust_kernel_name(RobustKernel kernel);
 RobustKernel parse_robust_kernel(const std::string& name);
+
+// The joint system  H_icp / n_icp + w H_rgb / n_rgb  (likewise g and the costs): the mean
+// squared residuals of both terms, so that w does not depend on how many pixels each has.
+// count is ICP's. The photometric system is left out when it has no terms.
+NormalEquations joint_equations(const NormalEquations& icp, const NormalEquations& photometric,
+                                double rgb_weight);
 
 // Solves (H + lambda diag(H)) xi = -g over all 6 DoF or the rotation block only; returns false
 // when the system is singular.

@@ -12,6 +12,7 @@
 
 #include "knobfusion/backend/cpu/cpu_icp_sums.hpp"
 #include "knobfusion/backend/cpu/cpu_icp_terms.hpp"
+#include "knobfusion/backend/photometric_equations.hpp"
 
 namespace kf {
 
@@ -35,6 +36,24 @@ NormalEquations CpuIcpBackend::compute(const IcpLevelData& level, const Pose& T_
         return a;
       });
   return total.equations();
+}
+
+NormalEquations CpuIcpBackend::compute_photometric(const PhotometricLevelData& level,
+                                                   const Pose& T_W_C,
+                                                   const kf_photometric_params& params) {
+  const int grain = std::max(1, 4096 / std::max(1, level.depth_m->width()));
+  NormalEquations total = tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<int>(0, level.depth_m->height(), grain), NormalEquations{},
+      [&](const tbb::blocked_range<int>& rows, NormalEquations sums) {
+        add_photometric_rows(level, T_W_C, params, rows.begin(), rows.end(), sums);
+        return sums;
+      },
+      [](NormalEquations a, const NormalEquations& b) {
+        add_equations(a, b);
+        return a;
+      });
+  complete_symmetric(total);
+  return total;
 }
 
 }  // namespace kf

@@ -9,6 +9,9 @@ class CpuIcpBackend final : public IcpBackend {
   std::string name() const override { return "cpu"; }
   NormalEquations compute(const IcpLevelData& level, const Pose& T_W_C,
                           const IcpPassSettings& settings) override;
+  // Rows in a fixed tree as compute's; each row range sums in double (photometric_equations).
+  NormalEquations compute_photometric(const PhotometricLevelData& level, const Pose& T_W_C,
+                                      const kf_photometric_params& params) override;
 };
 
 }  // namespace kf

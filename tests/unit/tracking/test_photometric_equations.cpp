@@ -1,11 +1,12 @@
 // The photometric system alone recovers a small motion in front of a textured plane: the
 // frame and the reference are rendered exactly from the texture, and Gauss-Newton on
-// photometric_equations reaches the true pose.
+// photometric_equations reaches the true pose; the CPU backend's parallel sums agree with it.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "knobfusion/tracking/photometric_system.hpp"
+#include "knobfusion/backend/photometric_equations.hpp"
+#include "knobfusion/tracking/intensity_pyramid.hpp"
 
 namespace kf {
 namespace {
@@ -33,7 +34,7 @@ void render(const PinholeIntrinsics& K, const Pose& T_W_C, DepthImage& depth,
     }
 }
 
-TEST(PhotometricSystem, GaussNewtonRecoversASmallMotionOverATexturedPlane) {
+TEST(PhotometricEquations, GaussNewtonRecoversASmallMotionOverATexturedPlane) {
   const PinholeIntrinsics K{160, 120, 130.f, 130.f, 79.5f, 59.5f};
   const Pose T_W_V = Pose::Identity();
   const Pose T_W_true =
@@ -47,10 +48,18 @@ TEST(PhotometricSystem, GaussNewtonRecoversASmallMotionOverATexturedPlane) {
 
   Pose T = T_W_V;  // start at the reference pose: 1-2 cm and ~0.6 degrees off
   const kf_photometric_params params{0.3f, 0.0f};
+  PhotometricLevelData level;
+  level.depth_m = &depth_C;
+  level.intensity = &intensity_C;
+  level.K = K;
+  level.intensity_V = &reference.intensity;
+  level.grad_x_V = &reference.grad_x;
+  level.grad_y_V = &reference.grad_y;
+  level.K_V = K;
+  level.T_W_V = T_W_V;
   double first_error = 0, last_error = 0;
   for (int it = 0; it < 30; ++it) {
-    const NormalEquations eq =
-        photometric_equations(depth_C, intensity_C, K, T, reference, K, T_W_V, params);
+    const NormalEquations eq = photometric_equations(level, T, params);
     ASSERT_GT(eq.count, 10000);
     if (it == 0) first_error = eq.sq_residual / eq.count;
     last_error = eq.sq_residual / eq.count;
