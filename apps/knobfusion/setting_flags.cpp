@@ -207,6 +207,9 @@ void SettingFlags::add_to(CLI::App* app) {
              "rgbd: pixels of the reference with a flatter intensity (per pixel) carry no term",
              d.icp.rgb_min_gradient,
              [](PipelineConfig& c, const float& v) { c.icp.rgb_min_gradient = v; });
+  add_switch(icp, "--rgb-raw-exposure",
+             "rgbd: compare raw intensities (no per-frame exposure normalization)",
+             [](PipelineConfig& c) { c.icp.rgb_normalize_exposure = false; });
   add<double>(icp, "--degenerate-condition",
               "frames.csv marks the depth-only system degenerate below this eigenvalue ratio",
               d.icp.degenerate_condition,

@@ -90,7 +90,8 @@ bool Pipeline::build_intensity(const RgbdFrame& frame, const DepthImage& depth) 
   has_intensity_ = config_.icp.use_color && frame.color &&
                    frame.color->width() == depth.width() &&
                    frame.color->height() == depth.height();
-  if (has_intensity_) build_intensity_pyramid(*frame.color, config_.icp.num_levels, intensity_);
+  if (has_intensity_) build_intensity_pyramid(*frame.color, config_.icp.num_levels, intensity_,
+                            config_.icp.rgb_normalize_exposure);
   return has_intensity_;
 }
 

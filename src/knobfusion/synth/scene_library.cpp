@@ -83,15 +83,25 @@ Scene make_sphere_room() {
   return scene;
 }
 
+Scene make_wall() {
+  Scene scene("wall");
+  add_room(scene);
+  // 1 cm thick, its face 5 mm in front of the wall: the whole view is this one plane.
+  scene.add(Primitive("panel", Box{{1.9, 0.005, 1.05}}, placed(0, 1.495, 1.25),
+                      checker({235, 235, 235}, {25, 25, 25}, 0.05)));
+  return scene;
+}
+
 }  // namespace
 
 std::vector<std::string> scene_names() {
-  return {"room", "sphere_room"};
+  return {"room", "sphere_room", "wall"};
 }
 
 Scene make_scene(const std::string& name) {
   if (name == "room") return make_room();
   if (name == "sphere_room") return make_sphere_room();
+  if (name == "wall") return make_wall();
   std::string known;
   for (const auto& n : scene_names()) known += (known.empty() ? "" : ", ") + n;
   throw Error("unknown synthetic scene '" + name + "' (known: " + known + ")");

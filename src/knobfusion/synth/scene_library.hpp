@@ -7,6 +7,10 @@
 //                picture frame and a bench. Features from 4 cm (ring tube, die) to metres.
 //  "sphere_room" the room with one 0.4 m sphere at its centre: the simplest analytic target
 //                (map error against a known sphere).
+//  "wall"        the room with a flat panel on its +y wall (y = 1.5), x in [-1.9, 1.9], z in
+//                [0.2, 2.3], in a 5 cm black-and-white checker: with trajectory=slide the camera
+//                sees nothing else, geometry that fixes neither the motion along the panel nor
+//                the turn about its normal (depth-only tracking is degenerate there).
 #include <string>
 #include <vector>
 

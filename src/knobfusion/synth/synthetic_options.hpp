@@ -2,7 +2,7 @@
 // What a synthetic sequence renders, and its one-string form (the CLI's --input synthetic:...).
 //
 // Spec grammar: "synthetic" [":" item ("," item)*], item = key "=" value | bare word.
-//   scene=room|sphere_room        trajectory=handheld|orbit     frames=N (1..1000000)
+//   scene=room|sphere_room|wall   trajectory=handheld|orbit|slide   frames=N (1..1000000)
 //   width=W height=H (1..8192; intrinsics are the default's, rescaled, unless given)
 //   fx= fy= cx= cy= (pixels)      noise=kinect|none             seed=N (unsigned 64-bit)
 //   color=1|0 (also true/false, on/off, yes/no)
@@ -17,7 +17,7 @@
 
 namespace kf::synth {
 
-enum class TrajectoryKind { kHandheld, kOrbit };
+enum class TrajectoryKind { kHandheld, kOrbit, kSlide };
 
 // Half-resolution Kinect v1: 320 x 240, fx = fy = 262.5, cx = 159.5, cy = 119.5 (the usual
 // full-resolution 525 / 319.5 / 239.5 halved, pixel centres at integers).
@@ -29,7 +29,7 @@ struct SyntheticOptions {
   std::size_t frames = 300;
   PinholeIntrinsics intrinsics = default_synthetic_intrinsics();
   bool noise = true;       // the Kinect model of kinect_noise.hpp with its defaults
-  std::uint64_t seed = 1;  // hand-held path and noise (the orbit is fixed)
+  std::uint64_t seed = 1;  // hand-held path and noise (orbit and slide are fixed)
   bool with_color = true;
 };
 

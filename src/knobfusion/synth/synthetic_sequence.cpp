@@ -11,8 +11,15 @@ namespace kf::synth {
 
 namespace {
 Trajectory make_trajectory(const SyntheticOptions& o) {
-  return o.trajectory == TrajectoryKind::kOrbit ? orbit_trajectory(o.frames)
-                                                : handheld_trajectory(o.frames, o.seed);
+  switch (o.trajectory) {
+    case TrajectoryKind::kOrbit:
+      return orbit_trajectory(o.frames);
+    case TrajectoryKind::kSlide:
+      return slide_trajectory(o.frames);
+    case TrajectoryKind::kHandheld:
+      break;
+  }
+  return handheld_trajectory(o.frames, o.seed);
 }
 }  // namespace
 

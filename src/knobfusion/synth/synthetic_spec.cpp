@@ -93,7 +93,15 @@ PinholeIntrinsics default_synthetic_intrinsics() {
 }
 
 std::string trajectory_kind_name(TrajectoryKind kind) {
-  return kind == TrajectoryKind::kOrbit ? "orbit" : "handheld";
+  switch (kind) {
+    case TrajectoryKind::kOrbit:
+      return "orbit";
+    case TrajectoryKind::kSlide:
+      return "slide";
+    case TrajectoryKind::kHandheld:
+      break;
+  }
+  return "handheld";
 }
 
 SyntheticOptions parse_synthetic_spec(const std::string& spec) {
@@ -117,9 +125,11 @@ SyntheticOptions parse_synthetic_spec(const std::string& spec) {
     const std::size_t eq = item.find('=');
     std::string key, value;
     if (eq == std::string::npos) {  // a bare word: a trajectory or a scene name
-      key = (item == "orbit" || item == "handheld") ? "trajectory" : is_scene(item) ? "scene" : "";
+      key = (item == "orbit" || item == "handheld" || item == "slide") ? "trajectory"
+            : is_scene(item)                                              ? "scene"
+                                                                          : "";
       if (key.empty()) {
-        parser.fail("'" + item + "' is neither a trajectory (orbit, handheld) nor a scene (" +
+        parser.fail("'" + item + "' is neither a trajectory (orbit, handheld, slide) nor a scene (" +
                     joined(scene_names()) + ") nor key=value");
       }
       value = item;
@@ -143,8 +153,10 @@ SyntheticOptions parse_synthetic_spec(const std::string& spec) {
         options.trajectory = TrajectoryKind::kOrbit;
       } else if (value == "handheld") {
         options.trajectory = TrajectoryKind::kHandheld;
+      } else if (value == "slide") {
+        options.trajectory = TrajectoryKind::kSlide;
       } else {
-        parser.fail("unknown trajectory '" + value + "' (known: handheld, orbit)");
+        parser.fail("unknown trajectory '" + value + "' (known: handheld, orbit, slide)");
       }
     } else if (key == "frames") {
       options.frames = parser.integer<std::size_t>(key, value, 1, 1'000'000);

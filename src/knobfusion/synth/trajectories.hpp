@@ -29,6 +29,21 @@ struct OrbitOptions {
 };
 Trajectory orbit_trajectory(std::size_t frames, const OrbitOptions& options = {});
 
+// Sideways along the "wall" scene's panel (scene_library.hpp): the camera 1 m in front of it,
+// looking straight at it, moves along x at speed_m_s (1 cm per frame at 30 Hz) between -x_max_m
+// and +x_max_m and back, bobbing up and down by height_amplitude_m and turning about its view
+// axis by roll_amplitude_deg (the three motions a plane leaves to the photometric term).
+struct SlideOptions {
+  Eigen::Vector3d start_W{-0.8, 0.5, 1.25};
+  double x_max_m = 0.8;
+  double speed_m_s = 0.3;
+  double height_amplitude_m = 0.05;
+  double roll_amplitude_deg = 3.0;
+  double period_s = 4.0;  // of the bobbing and the roll
+  double rate_hz = 30.0;
+};
+Trajectory slide_trajectory(std::size_t frames, const SlideOptions& options = {});
+
 // A hand-held sweep: the camera drifts around center_W along a wobbling ellipse (azimuth,
 // radius, height and look-at target each a mean motion plus three seeded sinusoids of 0.03-0.15
 // Hz), plus a shake of three 3-6 Hz sinusoids per camera axis (a few mm, ~0.2 deg). Amplitudes

@@ -68,7 +68,7 @@ struct IcpTrackerConfig {
   double frame_max_rotation_deg = 30.0;
   // The depth-only system is reported degenerate (frames.csv) when its eigenvalue ratio is
   // below this: some motion is barely constrained by the geometry (a wall, a floor, a corridor).
-  double degenerate_condition = 1e-5;
+  double degenerate_condition = 1e-3;
 
   // RGB-D tracking (--track rgbd): the photometric term of shared/photometric.h against the
   // previous tracked frame's intensity (docs/tracking.md says why not the model's), added to
@@ -79,6 +79,7 @@ struct IcpTrackerConfig {
   int rgb_levels = 5;
   float rgb_max_abs_residual = 0.3f;  // an intensity difference beyond this is an outlier
   float rgb_min_gradient = 0.005f;    // per pixel: flatter texture carries no term
+  bool rgb_normalize_exposure = true;  // intensity_pyramid.hpp's normalize_exposure
 };
 
 // The photometric inputs of one frame: its intensity pyramid (the depth pyramid's levels) and

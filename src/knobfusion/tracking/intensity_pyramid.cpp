@@ -1,5 +1,8 @@
 #include "knobfusion/tracking/intensity_pyramid.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace kf {
 
 IntensityImage intensity_of(const ColorImage& color) {
@@ -9,6 +12,21 @@ IntensityImage intensity_of(const ColorImage& color) {
     out[i] = (0.299f * c.r + 0.587f * c.g + 0.114f * c.b) / 255.0f;
   }
   return out;
+}
+
+void normalize_exposure(IntensityImage& intensity) {
+  double sum = 0, sum_sq = 0;
+  long n = 0;
+  for (float v : intensity.pixels())
+    if (v >= 0) sum += v, sum_sq += static_cast<double>(v) * v, ++n;
+  if (n < 2) return;
+  const double mean = sum / n, sd = std::sqrt(std::max(sum_sq / n - mean * mean, 0.0));
+  if (!(sd > 1e-6)) return;
+  const float scale = static_cast<float>(kNormalizedSd / sd);
+  for (float& v : intensity.pixels())
+    if (v >= 0)
+      v = std::clamp(static_cast<float>(kNormalizedMean) + scale * (v - static_cast<float>(mean)),
+                     0.0f, 1.0f);
 }
 
 IntensityImage downsample_intensity(const IntensityImage& intensity) {
@@ -40,13 +58,17 @@ void intensity_gradients(const IntensityImage& intensity, IntensityImage& grad_x
     }
 }
 
-void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out) {
+void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out,
+                             bool normalize) {
   out.levels.resize(static_cast<std::size_t>(num_levels));
   for (int l = 0; l < num_levels; ++l) {
     IntensityLevel& level = out.levels[static_cast<std::size_t>(l)];
-    level.intensity =
-        l == 0 ? intensity_of(color)
-               : downsample_intensity(out.levels[static_cast<std::size_t>(l - 1)].intensity);
+    if (l == 0) {
+      level.intensity = intensity_of(color);
+      if (normalize) normalize_exposure(level.intensity);
+    } else {
+      level.intensity = downsample_intensity(out.levels[static_cast<std::size_t>(l - 1)].intensity);
+    }
     intensity_gradients(level.intensity, level.grad_x, level.grad_y);
   }
 }

@@ -22,6 +22,13 @@ struct IntensityPyramid {
 // Luma of 8-bit RGB (ITU-R BT.601: 0.299 R + 0.587 G + 0.114 B), scaled to [0, 1].
 IntensityImage intensity_of(const ColorImage& color);
 
+// Auto exposure changes a frame's brightness by up to 5 % from one frame to the next on TUM
+// fr1 (measured in docs/tracking.md), as much as the texture's contrast at a pixel. This maps
+// the valid pixels to mean kNormalizedMean and standard deviation kNormalizedSd (clamped to
+// [0, 1]), the global gain and bias that consecutive views of one scene share.
+inline constexpr double kNormalizedMean = 0.5, kNormalizedSd = 0.2;
+void normalize_exposure(IntensityImage& intensity);
+
 // Halves an intensity image: the mean of a 2x2 block, -1 unless all four have intensity.
 IntensityImage downsample_intensity(const IntensityImage& intensity);
 
@@ -30,8 +37,10 @@ IntensityImage downsample_intensity(const IntensityImage& intensity);
 void intensity_gradients(const IntensityImage& intensity, IntensityImage& grad_x,
                          IntensityImage& grad_y);
 
-// Level 0 from `color`, then num_levels - 1 halvings, each with its gradients (their buffers
-// reused when `out` already holds images of the right size).
-void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out);
+// Level 0 from `color` (exposure-normalized with `normalize`), then num_levels - 1 halvings,
+// each with its gradients (their buffers reused when `out` already holds images of the right
+// size).
+void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out,
+                             bool normalize = false);
 
 }  // namespace kf

@@ -1,11 +1,15 @@
 // ICP normal equations on the OpenCL device against the CPU backend's, for a stratified sample
 // of the valid knob sets, on the synthetic scene and fr1/xyz, full 6-DoF and rotation-only
-// passes: the same matches, and sums equal within float accumulation error.
+// passes: the same matches, and sums equal within float accumulation error. The photometric
+// system (icp.cl's photometric_terms, the same program) likewise, and the CPU backend's against
+// the row-order reference.
 #include <gtest/gtest.h>
 
 #include "knobfusion/backend/cpu/cpu_icp_backend.hpp"
 #include "knobfusion/backend/opencl/opencl_icp_backend.hpp"
+#include "knobfusion/backend/photometric_equations.hpp"
 #include "knobfusion/tracking/depth_pyramid.hpp"
+#include "knobfusion/tracking/intensity_pyramid.hpp"
 #include "parity_fixture.hpp"
 
 namespace kf {
@@ -116,6 +120,66 @@ TEST_P(IcpParity, NormalEquationsMatchTheCpuBackend) {
                     kSumTolerance * a.weighted_sq_residual)
             << where;
       }
+    }
+  }
+}
+
+// The scene's frame with parity_color's pattern as its intensity, against the same pattern
+// seen from the cast view: arbitrary residuals, but every term of the kernel exercised.
+struct PhotometricCase {
+  IntensityPyramid intensity;
+};
+
+const PhotometricCase& photometric_case(const test::ParityScene& scene) {
+  static std::map<std::string, std::unique_ptr<PhotometricCase>> cache;
+  auto& slot = cache[scene.name];
+  if (!slot) {
+    slot = std::make_unique<PhotometricCase>();
+    build_intensity_pyramid(test::parity_color(scene.K), 3, slot->intensity, true);
+  }
+  return *slot;
+}
+
+PhotometricLevelData photometric_data(const IcpCase& c, const PhotometricCase& p, int level,
+                                      std::uint64_t version) {
+  PhotometricLevelData d;
+  d.depth_m = &c.pyramid.levels[level].depth_m;
+  d.intensity = &p.intensity.levels[level].intensity;
+  d.K = c.pyramid.levels[level].K;
+  d.intensity_V = &p.intensity.levels[level].intensity;
+  d.grad_x_V = &p.intensity.levels[level].grad_x;
+  d.grad_y_V = &p.intensity.levels[level].grad_y;
+  d.K_V = d.K;
+  d.T_W_V = c.model.T_W_C;
+  d.data_version = version;
+  return d;
+}
+
+TEST_P(IcpParity, PhotometricEquationsMatchTheCpuBackend) {
+  KF_REQUIRE_OPENCL();
+  const KnobSet& knobs = GetParam();
+  std::uint64_t version = 1;
+  for (const test::ParityScene* scene : test::parity_scenes()) {
+    const IcpCase& c = icp_case(*scene);
+    const PhotometricCase& p = photometric_case(*scene);
+    OpenClIcpBackend device(test::parity_device(), knobs, scene->K.width, scene->K.height);
+    CpuIcpBackend cpu;
+    for (int level : {0, 2}) {
+      const kf_photometric_params params{level == 0 ? 0.3f : 2.0f, level == 0 ? 1e-4f : 0.f};
+      const PhotometricLevelData data = photometric_data(c, p, level, version++);
+      const NormalEquations reference = photometric_equations(data, c.T_estimate, params);
+      const NormalEquations a = cpu.compute_photometric(data, c.T_estimate, params);
+      const NormalEquations b = device.compute_photometric(data, c.T_estimate, params);
+      const std::string where = scene->name + " level " + std::to_string(level);
+      ASSERT_GT(a.count, 100) << where;
+      // The CPU backend adds the same double terms in another order.
+      EXPECT_EQ(a.count, reference.count) << where;
+      EXPECT_LT(relative_error(a.H, reference.H), 1e-12) << where;
+      EXPECT_LT(relative_error(a.g, reference.g), 1e-12) << where;
+      EXPECT_EQ(a.count, b.count) << where;
+      EXPECT_LT(relative_error(a.H, b.H), kSumTolerance) << where;
+      EXPECT_LT(relative_error(a.g, b.g), kSumTolerance) << where;
+      EXPECT_NEAR(a.sq_residual, b.sq_residual, kSumTolerance * a.sq_residual) << where;
     }
   }
 }

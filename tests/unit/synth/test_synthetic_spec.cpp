@@ -34,6 +34,8 @@ TEST(SyntheticSpec, ParsesKeysAndBareWords) {
 
   EXPECT_EQ(parse_synthetic_spec("synthetic:handheld").trajectory, TrajectoryKind::kHandheld);
   EXPECT_EQ(parse_synthetic_spec("synthetic:orbit").trajectory, TrajectoryKind::kOrbit);
+  EXPECT_EQ(parse_synthetic_spec("synthetic:wall,slide").trajectory, TrajectoryKind::kSlide);
+  EXPECT_EQ(parse_synthetic_spec("synthetic:wall,slide").scene, "wall");
   EXPECT_EQ(parse_synthetic_spec("synthetic:sphere_room,orbit").scene, "sphere_room");
   const SyntheticOptions clean = parse_synthetic_spec("synthetic:noise=none,color=off");
   EXPECT_FALSE(clean.noise);
@@ -58,7 +60,8 @@ TEST(SyntheticSpec, ResolutionRescalesIntrinsicsUnlessGiven) {
 
 TEST(SyntheticSpec, CanonicalSpecRoundTrips) {
   for (const char* spec : {"synthetic", "synthetic:orbit,frames=7,noise=none,seed=9,color=0",
-                           "synthetic:sphere_room,width=160,height=120,fx=131.25"}) {
+                           "synthetic:sphere_room,width=160,height=120,fx=131.25",
+                           "synthetic:wall,slide,frames=30"}) {
     const SyntheticOptions o = parse_synthetic_spec(spec);
     EXPECT_TRUE(parse_synthetic_spec(to_spec(o)) == o) << spec << " -> " << to_spec(o);
   }

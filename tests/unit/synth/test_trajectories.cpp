@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "knobfusion/core/error.hpp"
+#include "knobfusion/synth/renderer.hpp"
 #include "knobfusion/synth/scene_library.hpp"
 #include "knobfusion/synth/trajectories.hpp"
 
@@ -115,6 +116,36 @@ TEST(Trajectories, HandheldShakeIsAFewMillimetresAndTenthsOfADegree) {
   EXPECT_GT(max_deg, 0.1);
   EXPECT_LT(max_deg, 0.5);
   EXPECT_GT(sum_m / shaky.size(), 0.001);
+}
+
+TEST(Trajectories, SlideSeesOnlyTheWallScenesPanelAndMovesAlongIt) {
+  const Scene wall = make_scene("wall");
+  const Trajectory slide = slide_trajectory(360);  // there and back (12 s)
+  const PinholeIntrinsics K{320, 240, 262.5f, 262.5f, 159.5f, 119.5f};
+  double min_x = 1e9, max_x = -1e9;
+  for (std::size_t i = 0; i < slide.size(); ++i) {
+    const Pose& T_W_C = slide[i].T_W_C;
+    min_x = std::min(min_x, T_W_C.translation().x());
+    max_x = std::max(max_x, T_W_C.translation().x());
+    EXPECT_NEAR(T_W_C.linear().col(2).dot(Vector3d::UnitY()), 1.0, 1e-8) << "looks at +y";
+    if (i > 0) {
+      const double step = (T_W_C.translation() - slide[i - 1].T_W_C.translation()).norm();
+      EXPECT_LT(step, 0.0125) << i;  // 1 cm along x, a little up or down
+    }
+    if (i % 45 != 0) continue;
+    // Every pixel sees the panel's face (y = 1.49), about 1 m away: one plane, nothing else.
+    const RenderedFrame frame = render_frame(wall, K, T_W_C);
+    for (int y = 0; y < K.height; y += 7)
+      for (int x = 0; x < K.width; x += 7) {
+        const float z = frame.depth_m.at(x, y);
+        ASSERT_GT(z, 0.f);
+        const Vector3d p_W = T_W_C * K.backproject(static_cast<float>(x), static_cast<float>(y), z)
+                                         .cast<double>();
+        ASSERT_NEAR(p_W.y(), 1.49, 1e-5) << "frame " << i << " pixel " << x << "," << y;
+      }
+  }
+  EXPECT_NEAR(min_x, -0.8, 1e-9);
+  EXPECT_NEAR(max_x, 0.8, 0.011);
 }
 
 TEST(LookAt, BuildsAnOpenCvCameraAndRejectsDegenerateViews) {

@@ -190,6 +190,32 @@ TEST(IcpTracker, SettingsOutOfRangeAreRefusedByName) {
           "iteration_max_translation_m");
   refused([](IcpTrackerConfig& c) { c.frame_max_rotation_deg = NAN; }, "frame_max_rotation_deg");
   refused([](IcpTrackerConfig& c) { c.termination = -1e-3; }, "termination");
+  refused([](IcpTrackerConfig& c) { c.rgb_weight = -1; }, "rgb_weight");
+  refused([](IcpTrackerConfig& c) { c.rgb_levels = -1; }, "rgb_levels");
+  refused([](IcpTrackerConfig& c) { c.rgb_max_abs_residual = 0; }, "rgb_max_abs_residual");
+  refused([](IcpTrackerConfig& c) { c.rgb_min_gradient = NAN; }, "rgb_min_gradient");
+}
+
+TEST(IcpTracker, JointSystemAddsTheMeansOfBothTerms) {
+  NormalEquations icp, rgb;
+  icp.H = 4.0 * Eigen::Matrix<double, 6, 6>::Identity();
+  icp.g.setConstant(2.0);
+  icp.weighted_sq_residual = 8.0;
+  icp.count = 4;
+  rgb.H = 10.0 * Eigen::Matrix<double, 6, 6>::Identity();
+  rgb.g.setConstant(-10.0);
+  rgb.weighted_sq_residual = 30.0;
+  rgb.count = 10;
+  const NormalEquations joint = joint_equations(icp, rgb, 0.5);
+  EXPECT_DOUBLE_EQ(joint.H(0, 0), 1.0 + 0.5 * 1.0);
+  EXPECT_DOUBLE_EQ(joint.H(0, 1), 0.0);
+  EXPECT_DOUBLE_EQ(joint.g(3), 0.5 + 0.5 * -1.0);
+  EXPECT_DOUBLE_EQ(joint.weighted_sq_residual, 2.0 + 0.5 * 3.0);
+  EXPECT_EQ(joint.count, 4);  // ICP's matches, for the tracker's match-loss test
+  // No photometric terms, or weight 0: ICP's mean system alone.
+  const NormalEquations alone = joint_equations(icp, NormalEquations{}, 0.5);
+  EXPECT_DOUBLE_EQ(alone.H(2, 2), 1.0);
+  EXPECT_DOUBLE_EQ(joint_equations(icp, rgb, 0.0).weighted_sq_residual, 2.0);
 }
 
 TEST(IcpTracker, FrameOfAnotherSceneFailsTheQualityCheck) {

@@ -1,6 +1,8 @@
 // tracking/intensity_pyramid: luma, halving with holes, central-difference gradients.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "knobfusion/tracking/intensity_pyramid.hpp"
 
 namespace kf {
@@ -13,6 +15,31 @@ TEST(IntensityPyramid, LumaOfRgb) {
   const IntensityImage i = intensity_of(c);
   EXPECT_NEAR(i.at(0, 0), 1.0f, 1e-6f);
   EXPECT_NEAR(i.at(1, 0), 0.299f, 1e-6f);
+}
+
+TEST(IntensityPyramid, ExposureNormalizationRemovesGainAndBias) {
+  // The same view under two exposures (I' = 1.3 I + 0.05) normalizes to the same image.
+  IntensityImage a(8, 8), b(8, 8);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      a.at(x, y) = 0.2f + 0.05f * x + 0.01f * y * y;
+      b.at(x, y) = 1.3f * a.at(x, y) + 0.05f;
+    }
+  a.at(3, 3) = b.at(3, 3) = -1.0f;  // a hole stays a hole and is not counted
+  normalize_exposure(a);
+  normalize_exposure(b);
+  double sum = 0, sum_sq = 0;
+  for (int i = 0; i < 64; ++i) {
+    if (i == 3 * 8 + 3) continue;
+    EXPECT_NEAR(a[i], b[i], 1e-5f) << i;
+    sum += a[i], sum_sq += a[i] * a[i];
+  }
+  EXPECT_EQ(a.at(3, 3), -1.0f);
+  EXPECT_NEAR(sum / 63, kNormalizedMean, 1e-5);
+  EXPECT_NEAR(std::sqrt(sum_sq / 63 - (sum / 63) * (sum / 63)), kNormalizedSd, 1e-5);
+  IntensityImage flat(4, 4, 0.3f);  // no contrast: left as it is
+  normalize_exposure(flat);
+  EXPECT_EQ(flat.at(1, 1), 0.3f);
 }
 
 TEST(IntensityPyramid, HalvingAveragesAndKeepsHoles) {

@@ -1,0 +1,59 @@
+// Where depth alone cannot fix the motion: the camera slides along a flat textured panel
+// ("synthetic:scene=wall,trajectory=slide"), which leaves the motion along the panel and the
+// turn about its normal to the colour. Depth-only ICP slides with the camera's motion unseen and
+// says so (frames.csv's depth_degenerate); the RGB-D tracker follows the exact ground truth.
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "knobfusion/synth/synthetic_sequence.hpp"
+#include "slam_test_util.hpp"
+
+namespace kf {
+namespace {
+
+struct DegenerateRun {
+  RunSummary summary;
+  double ate_m = 0;
+  std::size_t degenerate = 0, with_photometric = 0, tracked = 0;
+};
+
+DegenerateRun run_wall(bool rgbd) {
+  const synth::SyntheticSequence sequence(
+      synth::parse_synthetic_spec("synthetic:scene=wall,trajectory=slide,frames=90"));
+  PipelineConfig config;
+  config.icp.use_color = rgbd;
+  const auto pipeline = test::make_cpu_pipeline(config, sequence.intrinsics());
+  DegenerateRun run;
+  run.summary = test::run_quietly(*pipeline, sequence);
+  run.ate_m = compute_ate(*sequence.ground_truth(), pipeline->trajectory()).translation_m.rmse;
+  for (const FrameLog& log : run.summary.log) {
+    if (log.index == 0) continue;  // the first frame is not tracked
+    ++run.tracked;
+    run.degenerate += log.result.tracking.depth_degenerate;
+    run.with_photometric += log.result.tracking.photometric_terms > 1000;
+  }
+  return run;
+}
+
+TEST(DegenerateTracking, DepthOnlySlidesAlongAPanelWhereRgbdHolds) {
+  const DegenerateRun depth = run_wall(false);
+  const DegenerateRun rgbd = run_wall(true);
+  std::cout << "ATE depth-only " << depth.ate_m * 1000 << " mm, RGB-D " << rgbd.ate_m * 1000
+            << " mm; depth-only system degenerate in " << depth.degenerate << " of "
+            << depth.tracked << " frames\n";
+  // The camera travels 0.9 m; depth-only ICP (measured 0.21 m ATE) is lost along the panel.
+  EXPECT_GT(depth.ate_m, 0.05);
+  // ... and reports it: its system is degenerate in (nearly) every frame.
+  EXPECT_GE(depth.degenerate, depth.tracked * 9 / 10);
+  // The photometric term constrains what the plane does not (measured ~5 mm).
+  EXPECT_EQ(rgbd.summary.tracking_failures, 0u);
+  EXPECT_EQ(rgbd.summary.fused, 90u);
+  EXPECT_LT(rgbd.ate_m, 0.015);
+  EXPECT_EQ(rgbd.with_photometric, rgbd.tracked);
+  // The geometry is just as degenerate for the RGB-D tracker: the report is about the depth.
+  EXPECT_GE(rgbd.degenerate, rgbd.tracked * 9 / 10);
+}
+
+}  // namespace
+}  // namespace kf
