@@ -33,6 +33,9 @@ class FrameResult:
     valid_pixels: int
     invalid_readings: int  # NaN, inf or negative depths in the input (dropped)
     dropped_blocks: int  # voxel blocks not allocated because the map was full
+    icp_condition: float  # eigenvalue ratio of the depth-only system at the estimate
+    depth_degenerate: bool  # icp_condition below icp.degenerate_condition (a wall, a corridor)
+    photometric_terms: int  # of the finest RGB-D solve (icp.use_color); 0 on depth alone
     stage_ms: dict = field(default_factory=dict)  # milliseconds per stage that ran
 
     @property

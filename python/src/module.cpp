@@ -130,6 +130,9 @@ nb::dict frame_result(const FrameResult& r, const PyPipeline& p) {
   d["valid_pixels"] = r.preprocess.valid_pixels;
   d["invalid_readings"] = r.preprocess.invalid_readings;
   d["dropped_blocks"] = r.allocation.dropped_blocks;
+  d["icp_condition"] = r.tracking.icp_condition;
+  d["depth_degenerate"] = r.tracking.depth_degenerate;
+  d["photometric_terms"] = r.tracking.photometric_terms;
   nb::dict ms;
   for (const auto& [stage, v] : p.last_stage_ms()) ms[stage.c_str()] = v;
   d["stage_ms"] = ms;

@@ -32,24 +32,34 @@ void add_photometric_rows(const PhotometricLevelData& level, const Pose& T_W_C,
   const kf_intrinsics K_V = to_kf_intrinsics(level.K_V);
   const DepthImage& depth = *level.depth_m;
   const Image<float>& intensity = *level.intensity;
-  for (int y = y_begin; y < y_end; ++y)
+  // A row's terms summed in float (at most a few hundred), the rows in double.
+  for (int y = y_begin; y < y_end; ++y) {
+    float h[21] = {}, g[6] = {}, sq = 0;
+    long count = 0;
     for (int x = 0; x < depth.width(); ++x) {
-      const float z = depth.at(x, y);
-      if (!(z > 0)) continue;
+      const float z = depth.at(x, y), i_C = intensity.at(x, y);
+      if (!(z > 0) || !(i_C >= 0)) continue;
       const Eigen::Vector3f p = level.K.backproject(static_cast<float>(x), static_cast<float>(y), z);
       float J[6], r;
-      if (!kf_photometric_term({p.x(), p.y(), p.z()}, intensity.at(x, y), T_W_C_kf, T_V_W_kf,
-                               K_V, level.intensity_V->data(), level.grad_x_V->data(),
+      if (!kf_photometric_term({p.x(), p.y(), p.z()}, i_C, T_W_C_kf, T_V_W_kf, K_V,
+                               level.intensity_V->data(), level.grad_x_V->data(),
                                level.grad_y_V->data(), params, J, &r))
         continue;
-      const Eigen::Matrix<double, 6, 1> Jd =
-          Eigen::Map<const Eigen::Matrix<float, 6, 1>>(J).cast<double>();
-      eq.H.selfadjointView<Eigen::Lower>().rankUpdate(Jd);
-      eq.g += Jd * static_cast<double>(r);
-      eq.weighted_sq_residual += static_cast<double>(r) * r;
-      eq.sq_residual += static_cast<double>(r) * r;
-      ++eq.count;
+      for (int i = 0, k = 0; i < 6; ++i) {
+        for (int j = 0; j <= i; ++j) h[k++] += J[i] * J[j];
+        g[i] += J[i] * r;
+      }
+      sq += r * r;
+      ++count;
     }
+    for (int i = 0, k = 0; i < 6; ++i) {
+      for (int j = 0; j <= i; ++j) eq.H(i, j) += h[k++];
+      eq.g(i) += g[i];
+    }
+    eq.weighted_sq_residual += sq;
+    eq.sq_residual += sq;
+    eq.count += count;
+  }
 }
 
 NormalEquations photometric_equations(const PhotometricLevelData& level, const Pose& T_W_C,

@@ -91,7 +91,7 @@ bool Pipeline::build_intensity(const RgbdFrame& frame, const DepthImage& depth) 
                    frame.color->width() == depth.width() &&
                    frame.color->height() == depth.height();
   if (has_intensity_) build_intensity_pyramid(*frame.color, config_.icp.num_levels, intensity_,
-                            config_.icp.rgb_normalize_exposure);
+                            config_.icp.rgb_normalize_exposure, config_.icp.rgb_min_gradient);
   return has_intensity_;
 }
 

@@ -184,7 +184,7 @@ PhotometricLevelData IcpTracker::photometric_data(const DepthPyramid& frame,
   const IntensityLevel& ref = rgb.reference->levels[level];
   PhotometricLevelData data;
   data.depth_m = &frame.levels[level].depth_m;
-  data.intensity = &in.intensity;
+  data.intensity = &in.selected;
   data.K = frame.levels[level].K;
   data.intensity_V = &ref.intensity;
   data.grad_x_V = &ref.grad_x;
@@ -202,7 +202,7 @@ kf_photometric_params IcpTracker::photometric_params() const {
 
 long IcpTracker::solve_level(const IcpLevelData& data, const PhotometricLevelData* photometric,
                              const IcpPassSettings& pass, int iterations, Pose& T_good,
-                             int& iterations_done, long& photometric_terms) {
+                             int& iterations_done, NormalEquations& rgb_good) {
   double lambda = config_.lm_initial_lambda, f_good = 1e30;
   long count_good = 0;
   NormalEquations eq_good;
@@ -212,10 +212,9 @@ long IcpTracker::solve_level(const IcpLevelData& data, const PhotometricLevelDat
     ++iterations_done;
     NormalEquations eq = backend_.compute(data, T, pass);
     if (eq.count < 6) break;
-    long terms = 0;
+    NormalEquations rgb;
     if (photometric != nullptr) {
-      const NormalEquations rgb = backend_.compute_photometric(*photometric, T, rgb_params);
-      terms = rgb.count;
+      rgb = backend_.compute_photometric(*photometric, T, rgb_params);
       eq = joint_equations(eq, rgb, config_.rgb_weight);
     }
     // InfiniTAM's cost, the mean residual over the matches; a step that loses a tenth of the
@@ -232,7 +231,7 @@ long IcpTracker::solve_level(const IcpLevelData& data, const PhotometricLevelDat
       f_good = f;
       count_good = eq.count;
       eq_good = eq;
-      photometric_terms = terms;
+      rgb_good = rgb;
       lambda /= 10.0;
     }
     Vector6d xi;
@@ -260,7 +259,7 @@ TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult&
                         static_cast<int>(rgb->frame->levels.size()) >= levels &&
                         static_cast<int>(rgb->reference->levels.size()) >= levels;
   IcpLevelData finest;
-  PhotometricLevelData finest_rgb;
+  NormalEquations rgb_finest;  // the photometric system at the estimate, finest level
   for (int level = levels - 1; level >= 0; --level) {
     const int iterations =
         config_.iterations[std::min<std::size_t>(level, config_.iterations.size() - 1)];
@@ -268,24 +267,23 @@ TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult&
     const bool rgb_here = with_rgb && level < config_.rgb_levels;
     PhotometricLevelData rgb_data;
     if (rgb_here) rgb_data = photometric_data(frame, *rgb, level);
+    NormalEquations rgb_good;
     result.solve_matches =
         solve_level(data, rgb_here ? &rgb_data : nullptr, pass_settings(level, levels), iterations,
-                    result.T_W_C, result.iterations, result.photometric_terms);
+                    result.T_W_C, result.iterations, rgb_good);
     if (level == 0) {
       finest = data;
-      finest_rgb = rgb_data;
+      rgb_finest = rgb_good;
     }
   }
-  if (!(with_rgb && config_.rgb_levels > 0)) result.photometric_terms = 0;
+  result.photometric_terms = rgb_finest.count;
   // The quality pass reuses the finest level's images (same data_version: no new upload).
   const NormalEquations quality =
       backend_.compute(finest, result.T_W_C, quality_settings(pass_settings(0, levels)));
   long valid = 0;
   for (float d : frame.levels[0].depth_m.pixels()) valid += d > 0;
   if (result.photometric_terms > 0) {
-    const NormalEquations joint = joint_equations(
-        quality, backend_.compute_photometric(finest_rgb, result.T_W_C, photometric_params()),
-        config_.rgb_weight);
+    const NormalEquations joint = joint_equations(quality, rgb_finest, config_.rgb_weight);
     check_quality(quality, &joint, valid, T_init, result);
   } else {
     check_quality(quality, nullptr, valid, T_init, result);

@@ -75,10 +75,12 @@ struct IcpTrackerConfig {
   // ICP's as  E = mean ICP r^2 + rgb_weight * mean photometric r^2  on the finest rgb_levels
   // levels. Needs colour at the depth's size; a frame without it is tracked on depth alone.
   bool use_color = false;
-  double rgb_weight = 1e-3;  // m^2 per squared intensity unit (intensity in [0, 1])
+  double rgb_weight = 3e-3;  // m^2 per squared intensity unit (intensity in [0, 1])
   int rgb_levels = 5;
   float rgb_max_abs_residual = 0.3f;  // an intensity difference beyond this is an outlier
-  float rgb_min_gradient = 0.005f;    // per pixel: flatter texture carries no term
+  // |grad I| per pixel, in the frame's own image and in the reference where the frame's point
+  // lands: flatter texture carries no term (and costs nothing: intensity_pyramid's selected).
+  float rgb_min_gradient = 0.02f;
   bool rgb_normalize_exposure = true;  // intensity_pyramid.hpp's normalize_exposure
 };
 
@@ -123,10 +125,11 @@ class IcpTracker {
   IcpLevelData level_data(const DepthPyramid& frame, const RaycastResult& model, int level) const;
   // Levenberg-Marquardt at one level from T_good, which ends at the last accepted estimate;
   // returns the match count of the accepted system (0 when none was accepted).
-  // With `photometric`, the joint system (joint_equations).
+  // With `photometric`, the joint system (joint_equations); rgb_good is then the photometric
+  // system at the accepted estimate.
   long solve_level(const IcpLevelData& data, const PhotometricLevelData* photometric,
                    const IcpPassSettings& pass, int iterations, Pose& T_good, int& iterations_done,
-                   long& photometric_terms);
+                   NormalEquations& rgb_good);
   PhotometricLevelData photometric_data(const DepthPyramid& frame, const PhotometricFrames& rgb,
                                         int level) const;
   kf_photometric_params photometric_params() const;

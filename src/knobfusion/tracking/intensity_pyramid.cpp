@@ -59,7 +59,7 @@ void intensity_gradients(const IntensityImage& intensity, IntensityImage& grad_x
 }
 
 void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out,
-                             bool normalize) {
+                             bool normalize, float select_min_gradient) {
   out.levels.resize(static_cast<std::size_t>(num_levels));
   for (int l = 0; l < num_levels; ++l) {
     IntensityLevel& level = out.levels[static_cast<std::size_t>(l)];
@@ -70,6 +70,11 @@ void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityP
       level.intensity = downsample_intensity(out.levels[static_cast<std::size_t>(l - 1)].intensity);
     }
     intensity_gradients(level.intensity, level.grad_x, level.grad_y);
+    const float min_sq = select_min_gradient * select_min_gradient;
+    level.selected = level.intensity;
+    for (std::size_t i = 0; i < level.selected.size(); ++i)
+      if (level.grad_x[i] * level.grad_x[i] + level.grad_y[i] * level.grad_y[i] < min_sq)
+        level.selected[i] = -1.0f;
   }
 }
 

@@ -13,6 +13,10 @@ using IntensityImage = Image<float>;
 struct IntensityLevel {
   IntensityImage intensity;       // [0, 1]; -1: no intensity
   IntensityImage grad_x, grad_y;  // per pixel; 0 where a neighbour has no intensity
+  // The intensity where this frame's own gradient is steep enough to carry a term when it is
+  // the frame being aligned, -1 elsewhere: flat pixels are dropped once per frame instead of
+  // being warped every iteration only to meet a flat reference.
+  IntensityImage selected;
 };
 
 struct IntensityPyramid {
@@ -40,7 +44,8 @@ void intensity_gradients(const IntensityImage& intensity, IntensityImage& grad_x
 // Level 0 from `color` (exposure-normalized with `normalize`), then num_levels - 1 halvings,
 // each with its gradients (their buffers reused when `out` already holds images of the right
 // size).
+// `selected` keeps the pixels of |gradient| >= select_min_gradient.
 void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out,
-                             bool normalize = false);
+                             bool normalize = false, float select_min_gradient = 0.0f);
 
 }  // namespace kf

@@ -42,7 +42,7 @@ TEST(DegenerateTracking, DepthOnlySlidesAlongAPanelWhereRgbdHolds) {
   std::cout << "ATE depth-only " << depth.ate_m * 1000 << " mm, RGB-D " << rgbd.ate_m * 1000
             << " mm; depth-only system degenerate in " << depth.degenerate << " of "
             << depth.tracked << " frames\n";
-  // The camera travels 0.9 m; depth-only ICP (measured 0.21 m ATE) is lost along the panel.
+  // The camera travels 0.9 m; depth-only ICP (measured 0.26 m ATE) is lost along the panel.
   EXPECT_GT(depth.ate_m, 0.05);
   // ... and reports it: its system is degenerate in (nearly) every frame.
   EXPECT_GE(depth.degenerate, depth.tracked * 9 / 10);
