@@ -24,20 +24,6 @@ struct NormalEquations {
   long count = 0;          // accepted matches
 };
 
-// a += b (systems of disjoint pixel sets).
-inline void add_equations(NormalEquations& a, const NormalEquations& b) {
-  a.H += b.H;
-  a.g += b.g;
-  a.weighted_sq_residual += b.weighted_sq_residual;
-  a.sq_residual += b.sq_residual;
-  a.count += b.count;
-}
-
-// H from its lower triangle (sums that add the lower triangle only).
-inline void complete_symmetric(NormalEquations& eq) {
-  eq.H.triangularView<Eigen::StrictlyUpper>() = eq.H.transpose();
-}
-
 // One level's inputs: the frame's depth (and normals) and the model maps cast from view V.
 struct IcpLevelData {
   const DepthImage* depth_m = nullptr;

@@ -1,18 +1,15 @@
 #pragma once
-// The photometric normal equations of one pyramid level summed in plain C++ over the frame's
-// pixels with depth and intensity (shared/photometric.h's term per pixel): the CPU backend sums
-// row ranges of it in parallel; the whole image in row order is the reference the OpenCL
-// kernel is checked against.
+// The photometric normal equations of one pyramid level, one term at a time in double over the
+// frame's pixels in row order (shared/photometric.h's term per pixel with depth and selected
+// intensity): the reference the CPU backend's lanes and the OpenCL kernel are checked against.
 #include "knobfusion/backend/icp_backend.hpp"
 
 namespace kf {
 
-// Adds the terms of rows [y_begin, y_end) of the frame at estimate T_W_C into eq.
-void add_photometric_rows(const PhotometricLevelData& level, const Pose& T_W_C,
-                          const kf_photometric_params& params, int y_begin, int y_end,
-                          NormalEquations& eq);
+// Throws kf::Error when the level's images do not have their cameras' sizes.
+void check_photometric_level(const PhotometricLevelData& level);
 
-// All rows, in order.
+// Throws as check_photometric_level.
 NormalEquations photometric_equations(const PhotometricLevelData& level, const Pose& T_W_C,
                                       const kf_photometric_params& params);
 

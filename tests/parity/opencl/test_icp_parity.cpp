@@ -172,9 +172,9 @@ TEST_P(IcpParity, PhotometricEquationsMatchTheCpuBackend) {
       const NormalEquations b = device.compute_photometric(data, c.T_estimate, params);
       const std::string where = scene->name + " level " + std::to_string(level);
       ASSERT_GT(a.count, 100) << where;
-      // The CPU backend adds the same double terms in another order.
+      // The CPU backend (its lanes) adds the same terms in another order.
       EXPECT_EQ(a.count, reference.count) << where;
-      EXPECT_LT(relative_error(a.H, reference.H), 1e-12) << where;
+      EXPECT_LT(relative_error(a.H, reference.H), 1e-12) << where;  // double rounding
       EXPECT_LT(relative_error(a.g, reference.g), 1e-12) << where;
       EXPECT_EQ(a.count, b.count) << where;
       EXPECT_LT(relative_error(a.H, b.H), kSumTolerance) << where;

@@ -12,7 +12,7 @@
 
 #include "knobfusion/backend/cpu/cpu_icp_sums.hpp"
 #include "knobfusion/backend/cpu/cpu_icp_terms.hpp"
-#include "knobfusion/backend/photometric_equations.hpp"
+#include "knobfusion/backend/cpu/cpu_photometric_terms.hpp"
 
 namespace kf {
 
@@ -41,19 +41,23 @@ NormalEquations CpuIcpBackend::compute(const IcpLevelData& level, const Pose& T_
 NormalEquations CpuIcpBackend::compute_photometric(const PhotometricLevelData& level,
                                                    const Pose& T_W_C,
                                                    const kf_photometric_params& params) {
+  const PhotometricTermContext context(level, T_W_C, params);
   const int grain = std::max(1, 4096 / std::max(1, level.depth_m->width()));
-  NormalEquations total = tbb::parallel_deterministic_reduce(
-      tbb::blocked_range<int>(0, level.depth_m->height(), grain), NormalEquations{},
-      [&](const tbb::blocked_range<int>& rows, NormalEquations sums) {
-        add_photometric_rows(level, T_W_C, params, rows.begin(), rows.end(), sums);
+  const IcpSums total = tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<int>(0, level.depth_m->height(), grain), IcpSums{},
+      [&](const tbb::blocked_range<int>& rows, IcpSums sums) {
+        IcpRowTerms row;
+        for (int y = rows.begin(); y < rows.end(); ++y) {
+          context.row_terms(y, row);
+          sums.add_row(row);
+        }
         return sums;
       },
-      [](NormalEquations a, const NormalEquations& b) {
-        add_equations(a, b);
+      [](IcpSums a, const IcpSums& b) {
+        a.merge(b);
         return a;
       });
-  complete_symmetric(total);
-  return total;
+  return total.equations();
 }
 
 }  // namespace kf

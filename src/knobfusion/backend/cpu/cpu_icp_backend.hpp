@@ -9,7 +9,7 @@ class CpuIcpBackend final : public IcpBackend {
   std::string name() const override { return "cpu"; }
   NormalEquations compute(const IcpLevelData& level, const Pose& T_W_C,
                           const IcpPassSettings& settings) override;
-  // Rows in a fixed tree as compute's; each row range sums in double (photometric_equations).
+  // The same reduction over the photometric terms (cpu_photometric_terms.hpp), weight 1.
   NormalEquations compute_photometric(const PhotometricLevelData& level, const Pose& T_W_C,
                                       const kf_photometric_params& params) override;
 };

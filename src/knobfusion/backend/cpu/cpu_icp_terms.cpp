@@ -243,16 +243,16 @@ const kf_float4* as_kf(const Image<Float4>& image) {
   return reinterpret_cast<const kf_float4*>(image.data());
 }
 
-void pad(IcpRowTerms& out) {
-  for (int k = out.count; k < out.count + kIcpTermPadding; ++k) {
-    out.x[k] = 0;
-    for (auto& j : out.J) j[k] = 0.f;
-    out.r[k] = 0.f;
-    out.w[k] = 0.f;
+}  // namespace
+
+void IcpRowTerms::pad() {
+  for (int k = count; k < count + kIcpTermPadding; ++k) {
+    x[k] = 0;
+    for (auto& j : J) j[k] = 0.f;
+    r[k] = 0.f;
+    w[k] = 0.f;
   }
 }
-
-}  // namespace
 
 void IcpRowTerms::reserve(int width) {
   const std::size_t n = static_cast<std::size_t>(width + kIcpTermPadding);
@@ -305,7 +305,7 @@ void IcpTermContext::row_terms_scalar(int y, IcpRowTerms& out) const {
     out.r[k] = r;
     out.w[k] = kf_huber_weight(r, in_.huber_delta_m);
   }
-  pad(out);
+  out.pad();
 }
 
 void IcpTermContext::row_terms(int y, IcpRowTerms& out) const {
@@ -315,7 +315,7 @@ void IcpTermContext::row_terms(int y, IcpRowTerms& out) const {
   }
   out.reserve(in_.width);
   HWY_DYNAMIC_DISPATCH(RowTermsLanes)(in_, y, out);
-  pad(out);
+  out.pad();
 }
 
 }  // namespace kf

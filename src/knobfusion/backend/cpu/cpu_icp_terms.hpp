@@ -24,6 +24,7 @@ struct IcpRowTerms {
   int count = 0;
 
   void reserve(int width);  // room for a row of `width` pixels and the padding
+  void pad();               // zeroes the kIcpTermPadding terms after the row's count
 };
 
 // What every row of a level shares, as the lane code reads it: the level's images, the poses
