@@ -43,8 +43,7 @@ void execute(ServeCommand& cmd) {
   server::check_bind_policy(o);
   if (!o.record_dir.empty() && o.source.empty())
     throw Error("--record records a --source (a network producer can record with stream --record)");
-  o.source_dataset.load_color =
-      o.session.config.fuse_color || o.session.config.icp.use_color;
+  o.source_dataset.load_color = o.session.config.fuse_color || o.session.config.icp.use_color;
   prepare_output_dir(o.session.out_dir);  // a folder that cannot be made fails now, not at the end
   o.session.initial_pose = cmd.map_file.start_pose();
   o.session.load_map_path = cmd.map_file.load_map;

@@ -68,8 +68,7 @@ class IcpBackend {
   virtual NormalEquations compute(const IcpLevelData& level, const Pose& T_W_C,
                                   const IcpPassSettings& settings) = 0;
   // The photometric normal equations at estimate T_W_C (all 6 DoF; count = terms).
-  virtual NormalEquations compute_photometric(const PhotometricLevelData& level,
-                                              const Pose& T_W_C,
+  virtual NormalEquations compute_photometric(const PhotometricLevelData& level, const Pose& T_W_C,
                                               const kf_photometric_params& params) = 0;
   // Device time of every kernel launch so far, and the kernel's cost (empty on the CPU).
   virtual KernelReport kernel_report() { return {}; }

@@ -14,9 +14,9 @@ void check_photometric_level(const PhotometricLevelData& level) {
   if (!sized(level.depth_m, level.K) || !sized(level.intensity, level.K) ||
       !sized(level.intensity_V, level.K_V) || !sized(level.grad_x_V, level.K_V) ||
       !sized(level.grad_y_V, level.K_V))
-    throw Error(fmt::format(
-        "photometric level: the frame's images must be {}x{} and the reference's {}x{}",
-        level.K.width, level.K.height, level.K_V.width, level.K_V.height));
+    throw Error(
+        fmt::format("photometric level: the frame's images must be {}x{} and the reference's {}x{}",
+                    level.K.width, level.K.height, level.K_V.width, level.K_V.height));
 }
 
 NormalEquations photometric_equations(const PhotometricLevelData& level, const Pose& T_W_C,

@@ -60,8 +60,8 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
     PhotometricFrames rgb{&intensity_, &reference_intensity_,
                           reference_T_W_C_.value_or(Pose::Identity())};
     const bool with_rgb = build_intensity(frame, depth) && reference_T_W_C_;
-    result.tracking = tracker_.track(pyramid_, raycast_, initial_estimate(),
-                                     with_rgb ? &rgb : nullptr);
+    result.tracking =
+        tracker_.track(pyramid_, raycast_, initial_estimate(), with_rgb ? &rgb : nullptr);
     result.tracked = result.tracking.ok;
     if (!result.tracked) return skip("tracking failed: " + result.tracking.failure);
     result.T_W_C = result.tracking.T_W_C;
@@ -87,10 +87,10 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
 }
 
 bool Pipeline::build_intensity(const RgbdFrame& frame, const DepthImage& depth) {
-  has_intensity_ = config_.icp.use_color && frame.color &&
-                   frame.color->width() == depth.width() &&
+  has_intensity_ = config_.icp.use_color && frame.color && frame.color->width() == depth.width() &&
                    frame.color->height() == depth.height();
-  if (has_intensity_) build_intensity_pyramid(*frame.color, config_.icp.num_levels, intensity_,
+  if (has_intensity_)
+    build_intensity_pyramid(*frame.color, config_.icp.num_levels, intensity_,
                             config_.icp.rgb_normalize_exposure, config_.icp.rgb_min_gradient);
   return has_intensity_;
 }

@@ -148,9 +148,9 @@ void write_frame_log_csv(const std::string& path, const RunSummary& summary) {
                          : !r.tracking.failure.empty() ? "tracking_failed"
                                                        : "skipped";
     std::fprintf(f.get(), "%zu,%.6f,%s,%.3f,%.4f,%.6f,%d,%ld,%ld,%ld,%.3e,%d,%ld\n", l.index,
-                 l.timestamp_s,
-                 status, l.frame_ms, r.tracking.inlier_ratio, r.tracking.residual_rms_m,
-                 r.tracking.iterations, static_cast<long>(r.allocation.visible_blocks),
+                 l.timestamp_s, status, l.frame_ms, r.tracking.inlier_ratio,
+                 r.tracking.residual_rms_m, r.tracking.iterations,
+                 static_cast<long>(r.allocation.visible_blocks),
                  static_cast<long>(r.allocation.new_blocks),
                  static_cast<long>(r.allocation.dropped_blocks), r.tracking.icp_condition,
                  r.tracking.depth_degenerate ? 1 : 0, r.tracking.photometric_terms);

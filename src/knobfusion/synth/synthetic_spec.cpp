@@ -126,10 +126,11 @@ SyntheticOptions parse_synthetic_spec(const std::string& spec) {
     std::string key, value;
     if (eq == std::string::npos) {  // a bare word: a trajectory or a scene name
       key = (item == "orbit" || item == "handheld" || item == "slide") ? "trajectory"
-            : is_scene(item)                                              ? "scene"
-                                                                          : "";
+            : is_scene(item)                                           ? "scene"
+                                                                       : "";
       if (key.empty()) {
-        parser.fail("'" + item + "' is neither a trajectory (orbit, handheld, slide) nor a scene (" +
+        parser.fail("'" + item +
+                    "' is neither a trajectory (orbit, handheld, slide) nor a scene (" +
                     joined(scene_names()) + ") nor key=value");
       }
       value = item;

@@ -42,8 +42,7 @@ void validate(const IcpTrackerConfig& c) {
   require_positive(c.rgb_weight, "rgb_weight", true);
   require_positive(c.rgb_max_abs_residual, "rgb_max_abs_residual");
   require_positive(c.rgb_min_gradient, "rgb_min_gradient", true);
-  if (c.rgb_levels < 0)
-    throw Error(fmt::format("ICP setting rgb_levels = {} < 0", c.rgb_levels));
+  if (c.rgb_levels < 0) throw Error(fmt::format("ICP setting rgb_levels = {} < 0", c.rgb_levels));
 }
 
 IcpTracker::IcpTracker(IcpTrackerConfig config, IcpBackend& backend)

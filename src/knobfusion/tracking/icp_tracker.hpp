@@ -98,11 +98,11 @@ struct TrackingResult {
   std::string failure;  // why not ok
   double inlier_ratio = 0;
   double residual_rms_m = 0;
-  double condition = 0;      // eigenvalue ratio of the system the estimate was gated on
-  double icp_condition = 0;  // of the depth-only system at the estimate
+  double condition = 0;           // eigenvalue ratio of the system the estimate was gated on
+  double icp_condition = 0;       // of the depth-only system at the estimate
   bool depth_degenerate = false;  // icp_condition < degenerate_condition
   long photometric_terms = 0;     // in the finest photometric solve (0: depth only)
-  long solve_matches = 0;  // matches of nonzero weight in the accepted finest-level system
+  long solve_matches = 0;         // matches of nonzero weight in the accepted finest-level system
   int iterations = 0;
 };
 

@@ -10,10 +10,10 @@
 #include <cstring>
 
 #include "fr1_frames.hpp"
-#include "knobfusion/core/error.hpp"
 #include "knobfusion/backend/cpu/cpu_icp_backend.hpp"
 #include "knobfusion/backend/cpu/cpu_photometric_terms.hpp"
 #include "knobfusion/backend/photometric_equations.hpp"
+#include "knobfusion/core/error.hpp"
 #include "knobfusion/tracking/intensity_pyramid.hpp"
 #include "simd_targets.hpp"
 

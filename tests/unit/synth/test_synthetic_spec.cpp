@@ -59,9 +59,9 @@ TEST(SyntheticSpec, ResolutionRescalesIntrinsicsUnlessGiven) {
 }
 
 TEST(SyntheticSpec, CanonicalSpecRoundTrips) {
-  for (const char* spec : {"synthetic", "synthetic:orbit,frames=7,noise=none,seed=9,color=0",
-                           "synthetic:sphere_room,width=160,height=120,fx=131.25",
-                           "synthetic:wall,slide,frames=30"}) {
+  for (const char* spec :
+       {"synthetic", "synthetic:orbit,frames=7,noise=none,seed=9,color=0",
+        "synthetic:sphere_room,width=160,height=120,fx=131.25", "synthetic:wall,slide,frames=30"}) {
     const SyntheticOptions o = parse_synthetic_spec(spec);
     EXPECT_TRUE(parse_synthetic_spec(to_spec(o)) == o) << spec << " -> " << to_spec(o);
   }

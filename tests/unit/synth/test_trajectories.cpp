@@ -139,8 +139,8 @@ TEST(Trajectories, SlideSeesOnlyTheWallScenesPanelAndMovesAlongIt) {
       for (int x = 0; x < K.width; x += 7) {
         const float z = frame.depth_m.at(x, y);
         ASSERT_GT(z, 0.f);
-        const Vector3d p_W = T_W_C * K.backproject(static_cast<float>(x), static_cast<float>(y), z)
-                                         .cast<double>();
+        const Vector3d p_W =
+            T_W_C * K.backproject(static_cast<float>(x), static_cast<float>(y), z).cast<double>();
         ASSERT_NEAR(p_W.y(), 1.49, 1e-5) << "frame " << i << " pixel " << x << "," << y;
       }
   }

@@ -102,10 +102,10 @@ void PhotometricRowLanes(const PhotometricTermInputs& in, int y, IcpRowTerms& ou
     if (hn::AllFalse(d, keep)) continue;
     const VF inv_z = hn::Div(one, p_V.v[2]);
     const VF gfx = hn::Mul(gx, fx), gfy = hn::Mul(gy, fy);
-    const Vec3 g{{hn::Mul(gfx, inv_z), hn::Mul(gfy, inv_z),
-                  hn::Mul(hn::Mul(hn::Neg(hn::Add(hn::Mul(gfx, p_V.v[0]), hn::Mul(gfy, p_V.v[1]))),
-                                  inv_z),
-                          inv_z)}};
+    const Vec3 g{
+        {hn::Mul(gfx, inv_z), hn::Mul(gfy, inv_z),
+         hn::Mul(hn::Mul(hn::Neg(hn::Add(hn::Mul(gfx, p_V.v[0]), hn::Mul(gfy, p_V.v[1]))), inv_z),
+                 inv_z)}};
     const Vec3 g_W{{transposed_row(in.T_V_W, 0, g), transposed_row(in.T_V_W, 1, g),
                     transposed_row(in.T_V_W, 2, g)}};
     const Vec3 a{{transposed_row(in.T_W_C, 0, g_W), transposed_row(in.T_W_C, 1, g_W),
@@ -139,8 +139,7 @@ namespace kf {
 
 HWY_EXPORT(PhotometricRowLanes);
 
-PhotometricTermContext::PhotometricTermContext(const PhotometricLevelData& level,
-                                               const Pose& T_W_C,
+PhotometricTermContext::PhotometricTermContext(const PhotometricLevelData& level, const Pose& T_W_C,
                                                const kf_photometric_params& params)
     : ray_x_(static_cast<std::size_t>(level.K.width)) {
   check_photometric_level(level);

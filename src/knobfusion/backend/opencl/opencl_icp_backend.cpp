@@ -61,7 +61,9 @@ cl::Kernel& created(cl::Kernel& kernel, const BuiltProgram& program, const char*
 }
 }  // namespace
 
-cl::Kernel& OpenClIcpBackend::kernel() { return created(kernel_, program(), "icp_terms"); }
+cl::Kernel& OpenClIcpBackend::kernel() {
+  return created(kernel_, program(), "icp_terms");
+}
 
 cl::Kernel& OpenClIcpBackend::photometric_kernel() {
   return created(photometric_kernel_, program(), "photometric_terms");
@@ -90,8 +92,8 @@ void OpenClIcpBackend::upload(const PhotometricLevelData& level) {
   if (level.data_version != 0 && level.data_version == photo_uploaded_version_) return;
   const std::size_t n = level.depth_m->size(), m = level.intensity_V->size();
   const std::size_t capacity = static_cast<std::size_t>(width_) * height_;
-  if (n > capacity || m > capacity || level.intensity->size() != n ||
-      level.grad_x_V->size() != m || level.grad_y_V->size() != m)
+  if (n > capacity || m > capacity || level.intensity->size() != n || level.grad_x_V->size() != m ||
+      level.grad_y_V->size() != m)
     throw Error(fmt::format(
         "OpenCL photometric pass built for {}x{} got a {}x{} frame and a {}x{} reference", width_,
         height_, level.depth_m->width(), level.depth_m->height(), level.intensity_V->width(),

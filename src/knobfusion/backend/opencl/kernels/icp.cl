@@ -199,11 +199,11 @@ __kernel KF_ICP_ATTRS void icp_terms(__global const float* depth,
 
 /* One pixel's photometric terms into t[30] (weight 1); returns 0 when the pixel has none. */
 KF_FN int photometric_pixel_terms(int x, int y, __global const float* depth,
-                                  __global const float* intensity, kf_intrinsics K,
-                                  kf_pose T_W_C, kf_pose T_V_W, kf_intrinsics K_V,
-                                  __global const float* intensity_V,
-                                  __global const float* grad_x_V, __global const float* grad_y_V,
-                                  kf_photometric_params params, float* t) {
+                                  __global const float* intensity, kf_intrinsics K, kf_pose T_W_C,
+                                  kf_pose T_V_W, kf_intrinsics K_V,
+                                  __global const float* intensity_V, __global const float* grad_x_V,
+                                  __global const float* grad_y_V, kf_photometric_params params,
+                                  float* t) {
   const float d = depth[x + y * K.width];
   if (!(d > 0.0f)) return 0;
   float J[6], r;
@@ -216,10 +216,10 @@ KF_FN int photometric_pixel_terms(int x, int y, __global const float* depth,
 
 /* Launch as icp_terms. */
 __kernel KF_ICP_ATTRS void photometric_terms(
-    __global const float* depth, __global const float* intensity, kf_intrinsics K,
-    kf_pose T_W_C, kf_pose T_V_W, kf_intrinsics K_V, __global const float* intensity_V,
-    __global const float* grad_x_V, __global const float* grad_y_V,
-    kf_photometric_params params, __global float* partials) {
+    __global const float* depth, __global const float* intensity, kf_intrinsics K, kf_pose T_W_C,
+    kf_pose T_V_W, kf_intrinsics K_V, __global const float* intensity_V,
+    __global const float* grad_x_V, __global const float* grad_y_V, kf_photometric_params params,
+    __global float* partials) {
   float sums[KF_SHIFT_REGISTER][KF_ICP_TERMS];
   for (int s = 0; s < KF_SHIFT_REGISTER; ++s)
     for (int k = 0; k < KF_ICP_TERMS; ++k) sums[s][k] = 0.0f;
@@ -237,8 +237,8 @@ __kernel KF_ICP_ATTRS void photometric_terms(
   for (int y = gid; y < K.height; y += gsize)
     for (int x = 0; x < K.width; ++x) {
 #endif
-    if (photometric_pixel_terms(x, y, depth, intensity, K, T_W_C, T_V_W, K_V, intensity_V,
-                                grad_x_V, grad_y_V, params, t)) {
+    if (photometric_pixel_terms(x, y, depth, intensity, K, T_W_C, T_V_W, K_V, intensity_V, grad_x_V,
+                                grad_y_V, params, t)) {
       accumulate(sums, t, slot);
       slot = slot + 1 == KF_SHIFT_REGISTER ? 0 : slot + 1;
     }
