@@ -16,13 +16,16 @@
 
 namespace kf {
 
-NormalEquations CpuIcpBackend::compute(const IcpLevelData& level, const Pose& T_W_C,
-                                       const IcpPassSettings& settings) {
-  const IcpTermContext context(level, T_W_C, settings);
+namespace {
+
+// The rows' terms (context.row_terms: ICP's or the photometric ones) summed in IcpSums over
+// rows split and joined in a fixed tree.
+template <class Context>
+NormalEquations reduce_rows(const Context& context, int width, int height) {
   // Tasks of at least ~4k pixels: the coarse levels are too small to split.
-  const int grain = std::max(1, 4096 / std::max(1, level.depth_m->width()));
+  const int grain = std::max(1, 4096 / std::max(1, width));
   const IcpSums total = tbb::parallel_deterministic_reduce(
-      tbb::blocked_range<int>(0, level.depth_m->height(), grain), IcpSums{},
+      tbb::blocked_range<int>(0, height, grain), IcpSums{},
       [&](const tbb::blocked_range<int>& rows, IcpSums sums) {
         IcpRowTerms row;
         for (int y = rows.begin(); y < rows.end(); ++y) {
@@ -38,26 +41,19 @@ NormalEquations CpuIcpBackend::compute(const IcpLevelData& level, const Pose& T_
   return total.equations();
 }
 
+}  // namespace
+
+NormalEquations CpuIcpBackend::compute(const IcpLevelData& level, const Pose& T_W_C,
+                                       const IcpPassSettings& settings) {
+  return reduce_rows(IcpTermContext(level, T_W_C, settings), level.depth_m->width(),
+                     level.depth_m->height());
+}
+
 NormalEquations CpuIcpBackend::compute_photometric(const PhotometricLevelData& level,
                                                    const Pose& T_W_C,
                                                    const kf_photometric_params& params) {
-  const PhotometricTermContext context(level, T_W_C, params);
-  const int grain = std::max(1, 4096 / std::max(1, level.depth_m->width()));
-  const IcpSums total = tbb::parallel_deterministic_reduce(
-      tbb::blocked_range<int>(0, level.depth_m->height(), grain), IcpSums{},
-      [&](const tbb::blocked_range<int>& rows, IcpSums sums) {
-        IcpRowTerms row;
-        for (int y = rows.begin(); y < rows.end(); ++y) {
-          context.row_terms(y, row);
-          sums.add_row(row);
-        }
-        return sums;
-      },
-      [](IcpSums a, const IcpSums& b) {
-        a.merge(b);
-        return a;
-      });
-  return total.equations();
+  return reduce_rows(PhotometricTermContext(level, T_W_C, params), level.depth_m->width(),
+                     level.depth_m->height());
 }
 
 }  // namespace kf
