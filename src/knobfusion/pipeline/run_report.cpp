@@ -122,6 +122,7 @@ nlohmann::json make_run_report(const RunDescription& what, const Sequence& seque
                       {"load_errors", summary.load_errors},
                       {"tracking_failures", summary.tracking_failures},
                       {"skipped_other", summary.skipped_other},
+                      {"depth_degenerate", summary.depth_degenerate},
                       {"problems", problems}};
   const TsdfMap& map = pipeline.map_backend().map();
   report["map"] = {{"allocated_blocks", map.allocated_blocks()},

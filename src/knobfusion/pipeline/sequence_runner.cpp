@@ -54,6 +54,7 @@ void record_frame(RunSummary& summary, FrameLog log) {
     summary.pipeline_s += log.frame_ms / 1000.0;
     const FrameResult& r = log.result;
     summary.dropped_blocks += r.allocation.dropped_blocks;
+    summary.depth_degenerate += r.tracking.depth_degenerate ? 1 : 0;
     if (r.fused) {
       ++summary.fused;
     } else if (!r.tracking.failure.empty()) {

@@ -25,9 +25,11 @@ struct RunSummary {
   std::size_t load_errors = 0;
   std::size_t tracking_failures = 0;
   std::size_t skipped_other = 0;  // invalid depth, missing ground truth
-  long dropped_blocks = 0;        // summed over frames
-  double wall_s = 0;              // whole loop, loading included
-  double pipeline_s = 0;          // sum of per-frame pipeline times
+  // Tracked frames whose depth-only system was degenerate (TrackingResult::depth_degenerate).
+  std::size_t depth_degenerate = 0;
+  long dropped_blocks = 0;  // summed over frames
+  double wall_s = 0;        // whole loop, loading included
+  double pipeline_s = 0;    // sum of per-frame pipeline times
   std::vector<FrameLog> log;
 };
 

@@ -46,6 +46,7 @@ TEST(DegenerateTracking, DepthOnlySlidesAlongAPanelWhereRgbdHolds) {
   EXPECT_GT(depth.ate_m, 0.05);
   // ... and reports it: its system is degenerate in (nearly) every frame.
   EXPECT_GE(depth.degenerate, depth.tracked * 9 / 10);
+  EXPECT_EQ(depth.summary.depth_degenerate, depth.degenerate);  // report.json's count
   // The photometric term constrains what the plane does not (measured ~5 mm).
   EXPECT_EQ(rgbd.summary.tracking_failures, 0u);
   EXPECT_EQ(rgbd.summary.fused, 90u);
