@@ -91,6 +91,20 @@ void BM_DepthPyramid(benchmark::State& state) {
       [&](std::size_t i) { kf::build_depth_pyramid(f->depth[i], f->K, 5, pyramid); });
 }
 
+// Frame i's intensity pyramid as the RGB-D tracker builds it (default settings).
+void BM_IntensityPyramid(benchmark::State& state) {
+  const Fr1Frames* f = fr1_frames(state);
+  if (!f) return;
+  const kf::IcpTrackerConfig config;
+  kf::IntensityPyramid pyramid;
+  cycle_frames(
+      state, *f, [](std::size_t) {},
+      [&](std::size_t i) {
+        kf::build_intensity_pyramid(f->color[i], config.num_levels, pyramid,
+                                    config.rgb_normalize_exposure, config.rgb_min_gradient);
+      });
+}
+
 // One finest-level ICP reduction: frame i at its ground-truth pose against the model of i-1.
 void BM_IcpReduction(benchmark::State& state) {
   const Fr1Frames* f = fr1_frames(state);
@@ -125,6 +139,12 @@ void BM_Track(benchmark::State& state) {
   kf::bench::track_stage(state, icp);
 }
 
+// The same with the RGB-D tracker (--track rgbd): BM_TrackRgbd / BM_Track is its cost ratio.
+void BM_TrackRgbd(benchmark::State& state) {
+  kf::CpuIcpBackend icp;
+  kf::bench::track_stage(state, icp, true);
+}
+
 // Wall time, and CPU time of all threads (the work, whatever else the machine is running).
 #define KF_STAGE_BENCHMARK(fn) \
   BENCHMARK(fn)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()
@@ -135,8 +155,10 @@ KF_STAGE_BENCHMARK(BM_RangeImage);
 KF_STAGE_BENCHMARK(BM_Raycast);
 KF_STAGE_BENCHMARK(BM_RaycastO3);
 KF_STAGE_BENCHMARK(BM_DepthPyramid);
+KF_STAGE_BENCHMARK(BM_IntensityPyramid);
 KF_STAGE_BENCHMARK(BM_IcpReduction);
 KF_STAGE_BENCHMARK(BM_Track);
+KF_STAGE_BENCHMARK(BM_TrackRgbd);
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
 #include "knobfusion/tracking/depth_pyramid.hpp"
 #include "knobfusion/tracking/icp_tracker.hpp"
+#include "knobfusion/tracking/intensity_pyramid.hpp"
 
 namespace kf::bench {
 
@@ -19,9 +20,10 @@ constexpr std::size_t kFrames = 60;
 
 using Fr1Frames = kf::test::Fr1Frames;
 
-// Frames 0..kFrames-1 with ground truth, loaded once per process; null when the data is missing.
+// Frames 0..kFrames-1 with ground truth and colour, loaded once per process; null when the data
+// is missing.
 inline const Fr1Frames* fr1_frames(benchmark::State& state) {
-  static const Fr1Frames frames = kf::test::load_fr1_frames(kFrames, 1, false);
+  static const Fr1Frames frames = kf::test::load_fr1_frames(kFrames, 1, true);
   if (frames.depth.empty()) {
     state.SkipWithError("TUM fr1/xyz not found under KF_DATA_DIR");
     return nullptr;
@@ -94,19 +96,35 @@ inline void raycast_stage(benchmark::State& state, const Fr1Frames& f, kf::MapBa
 }
 
 // The whole track stage as the pipeline times it: frame i's pyramid, then ICP over 5 levels
-// against the model of frame i-1 (frame 1's for frame 0), from the pose of that frame.
-inline void track_stage(benchmark::State& state, kf::IcpBackend& icp) {
+// against the model of frame i-1 (frame 1's for frame 0), from the pose of that frame. With
+// `rgbd`, the RGB-D tracker (IcpTrackerConfig::use_color): frame i's intensity pyramid is built
+// in the timed stage too, and frame i-1's (built untimed) is the photometric reference, as in
+// the pipeline, where the previous frame's pyramid is kept.
+inline void track_stage(benchmark::State& state, kf::IcpBackend& icp, bool rgbd = false) {
   const Fr1Frames* f = fr1_frames(state);
   if (!f) return;
   const auto& maps = models(*f);
-  kf::IcpTracker tracker(kf::IcpTrackerConfig{}, icp);
+  kf::IcpTrackerConfig config;
+  config.use_color = rgbd;
+  kf::IcpTracker tracker(config, icp);
   kf::DepthPyramid pyramid;
+  kf::IntensityPyramid intensity, reference;
+  const auto build_intensity = [&](std::size_t i, kf::IntensityPyramid& out) {
+    kf::build_intensity_pyramid(f->color[i], config.num_levels, out, config.rgb_normalize_exposure,
+                                config.rgb_min_gradient);
+  };
   cycle_frames(
-      state, *f, [](std::size_t) {},
+      state, *f,
+      [&](std::size_t i) {
+        if (rgbd) build_intensity(i == 0 ? 1 : i - 1, reference);
+      },
       [&](std::size_t i) {
         const std::size_t prev = i == 0 ? 1 : i - 1;
-        kf::build_depth_pyramid(f->depth[i], f->K, 5, pyramid);
-        benchmark::DoNotOptimize(tracker.track(pyramid, maps[prev], f->T_W_C[prev]).ok);
+        kf::build_depth_pyramid(f->depth[i], f->K, config.num_levels, pyramid);
+        if (rgbd) build_intensity(i, intensity);
+        const kf::PhotometricFrames rgb{&intensity, &reference, f->T_W_C[prev]};
+        benchmark::DoNotOptimize(
+            tracker.track(pyramid, maps[prev], f->T_W_C[prev], rgbd ? &rgb : nullptr).ok);
       });
 }
 

@@ -5,12 +5,52 @@
 
 namespace kf {
 
-IntensityImage intensity_of(const ColorImage& color) {
-  IntensityImage out(color.width(), color.height());
-  for (std::size_t i = 0; i < color.size(); ++i) {
-    const Rgb8 c = color[i];
-    out[i] = (0.299f * c.r + 0.587f * c.g + 0.114f * c.b) / 255.0f;
+namespace {
+
+// The previous frame's buffer when it has the size already: fresh images every frame cost page
+// faults (the pyramid is rebuilt per frame, in the track stage).
+void ensure_size(IntensityImage& image, int width, int height) {
+  if (image.width() != width || image.height() != height) image.resize(width, height);
+}
+
+void intensity_into(const ColorImage& color, IntensityImage& out) {
+  ensure_size(out, color.width(), color.height());
+  const Rgb8* in = color.data();
+  float* o = out.data();
+  for (std::size_t i = 0; i < color.size(); ++i)
+    o[i] = (0.299f * in[i].r + 0.587f * in[i].g + 0.114f * in[i].b) / 255.0f;
+}
+
+void downsample_into(const IntensityImage& intensity, IntensityImage& out) {
+  ensure_size(out, intensity.width() / 2, intensity.height() / 2);
+  for (int y = 0; y < out.height(); ++y) {
+    const float* top = intensity.data() + static_cast<std::size_t>(2 * y) * intensity.width();
+    const float* bottom = top + intensity.width();
+    float* o = out.data() + static_cast<std::size_t>(y) * out.width();
+    for (int x = 0; x < out.width(); ++x) {
+      const float a = top[2 * x], b = top[2 * x + 1], c = bottom[2 * x], d = bottom[2 * x + 1];
+      const bool hole = (a < 0) | (b < 0) | (c < 0) | (d < 0);
+      o[x] = hole ? -1.0f : 0.25f * (a + b + c + d);
+    }
   }
+}
+
+// `selected` = the intensity where |gradient| >= min_gradient_sq's root, -1 elsewhere.
+void select_textured(const IntensityLevel& level, float min_gradient_sq, IntensityImage& selected) {
+  ensure_size(selected, level.intensity.width(), level.intensity.height());
+  const float *in = level.intensity.data(), *gx = level.grad_x.data(), *gy = level.grad_y.data();
+  float* o = selected.data();
+  for (std::size_t i = 0; i < selected.size(); ++i) {
+    const float v = in[i], sq = gx[i] * gx[i] + gy[i] * gy[i];  // loads first: vectorizes
+    o[i] = sq < min_gradient_sq ? -1.0f : v;
+  }
+}
+
+}  // namespace
+
+IntensityImage intensity_of(const ColorImage& color) {
+  IntensityImage out;
+  intensity_into(color, out);
   return out;
 }
 
@@ -23,58 +63,57 @@ void normalize_exposure(IntensityImage& intensity) {
   const double mean = sum / n, sd = std::sqrt(std::max(sum_sq / n - mean * mean, 0.0));
   if (!(sd > 1e-6)) return;
   const float scale = static_cast<float>(kNormalizedSd / sd);
-  for (float& v : intensity.pixels())
-    if (v >= 0)
-      v = std::clamp(static_cast<float>(kNormalizedMean) + scale * (v - static_cast<float>(mean)),
-                     0.0f, 1.0f);
+  const float mean_f = static_cast<float>(mean), target = static_cast<float>(kNormalizedMean);
+  // Branch-free, so that the loop vectorizes: holes (< 0) pass through unchanged.
+  float* p = intensity.data();
+  for (std::size_t i = 0; i < intensity.size(); ++i) {
+    const float v = p[i], mapped = std::min(std::max(target + scale * (v - mean_f), 0.0f), 1.0f);
+    p[i] = v >= 0 ? mapped : v;
+  }
 }
 
 IntensityImage downsample_intensity(const IntensityImage& intensity) {
-  IntensityImage out(intensity.width() / 2, intensity.height() / 2);
-  for (int y = 0; y < out.height(); ++y)
-    for (int x = 0; x < out.width(); ++x) {
-      const float a = intensity.at(2 * x, 2 * y), b = intensity.at(2 * x + 1, 2 * y);
-      const float c = intensity.at(2 * x, 2 * y + 1), d = intensity.at(2 * x + 1, 2 * y + 1);
-      out.at(x, y) = a < 0 || b < 0 || c < 0 || d < 0 ? -1.0f : 0.25f * (a + b + c + d);
-    }
+  IntensityImage out;
+  downsample_into(intensity, out);
   return out;
 }
 
 void intensity_gradients(const IntensityImage& intensity, IntensityImage& grad_x,
                          IntensityImage& grad_y) {
   const int w = intensity.width(), h = intensity.height();
-  if (grad_x.width() != w || grad_x.height() != h) grad_x = IntensityImage(w, h);
-  if (grad_y.width() != w || grad_y.height() != h) grad_y = IntensityImage(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      float gx = 0, gy = 0;
-      if (x > 0 && y > 0 && x < w - 1 && y < h - 1) {
-        const float l = intensity.at(x - 1, y), r = intensity.at(x + 1, y);
-        const float u = intensity.at(x, y - 1), d = intensity.at(x, y + 1);
-        if (l >= 0 && r >= 0 && u >= 0 && d >= 0) gx = 0.5f * (r - l), gy = 0.5f * (d - u);
-      }
-      grad_x.at(x, y) = gx;
-      grad_y.at(x, y) = gy;
+  ensure_size(grad_x, w, h);
+  ensure_size(grad_y, w, h);
+  grad_x.fill(0.0f);
+  grad_y.fill(0.0f);
+  for (int y = 1; y < h - 1; ++y) {
+    // Three images in, two out: __restrict tells the vectorizer they do not overlap.
+    const float* __restrict row = intensity.data() + static_cast<std::size_t>(y) * w;
+    const float* __restrict up = row - w, * __restrict down = row + w;
+    float* __restrict gx = grad_x.data() + static_cast<std::size_t>(y) * w;
+    float* __restrict gy = grad_y.data() + static_cast<std::size_t>(y) * w;
+    for (int x = 1; x < w - 1; ++x) {
+      const float l = row[x - 1], r = row[x + 1], u = up[x], d = down[x];
+      const bool valid = (l >= 0) & (r >= 0) & (u >= 0) & (d >= 0);  // no branches: vectorizes
+      gx[x] = valid ? 0.5f * (r - l) : 0.0f;
+      gy[x] = valid ? 0.5f * (d - u) : 0.0f;
     }
+  }
 }
 
 void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out,
                              bool normalize, float select_min_gradient) {
   out.levels.resize(static_cast<std::size_t>(num_levels));
+  const float min_sq = select_min_gradient * select_min_gradient;
   for (int l = 0; l < num_levels; ++l) {
     IntensityLevel& level = out.levels[static_cast<std::size_t>(l)];
     if (l == 0) {
-      level.intensity = intensity_of(color);
+      intensity_into(color, level.intensity);
       if (normalize) normalize_exposure(level.intensity);
     } else {
-      level.intensity = downsample_intensity(out.levels[static_cast<std::size_t>(l - 1)].intensity);
+      downsample_into(out.levels[static_cast<std::size_t>(l - 1)].intensity, level.intensity);
     }
     intensity_gradients(level.intensity, level.grad_x, level.grad_y);
-    const float min_sq = select_min_gradient * select_min_gradient;
-    level.selected = level.intensity;
-    for (std::size_t i = 0; i < level.selected.size(); ++i)
-      if (level.grad_x[i] * level.grad_x[i] + level.grad_y[i] * level.grad_y[i] < min_sq)
-        level.selected[i] = -1.0f;
+    select_textured(level, min_sq, level.selected);
   }
 }
 
