@@ -109,6 +109,7 @@ inline void track_stage(benchmark::State& state, kf::IcpBackend& icp, bool rgbd 
   kf::IcpTracker tracker(config, icp);
   kf::DepthPyramid pyramid;
   kf::IntensityPyramid intensity, reference;
+  long iterations = 0;  // LM iterations over all levels, reported per frame
   const auto build_intensity = [&](std::size_t i, kf::IntensityPyramid& out) {
     kf::build_intensity_pyramid(f->color[i], config.num_levels, out, config.rgb_normalize_exposure,
                                 config.rgb_min_gradient);
@@ -123,9 +124,11 @@ inline void track_stage(benchmark::State& state, kf::IcpBackend& icp, bool rgbd 
         kf::build_depth_pyramid(f->depth[i], f->K, config.num_levels, pyramid);
         if (rgbd) build_intensity(i, intensity);
         const kf::PhotometricFrames rgb{&intensity, &reference, f->T_W_C[prev]};
-        benchmark::DoNotOptimize(
-            tracker.track(pyramid, maps[prev], f->T_W_C[prev], rgbd ? &rgb : nullptr).ok);
+        iterations +=
+            tracker.track(pyramid, maps[prev], f->T_W_C[prev], rgbd ? &rgb : nullptr).iterations;
       });
+  state.counters["icp_iterations"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
 }
 
 }  // namespace kf::bench

@@ -124,6 +124,31 @@ TEST_P(PhotometricLanes, NormalEquationsAreTheScalarOnesAndTheReferences) {
   }
 }
 
+// The backend keeps a level's candidate points over its iterations (PhotometricPoints, keyed on
+// data_version): a new pose with the same version, and a new level with a new version, give the
+// equations a new backend computes.
+TEST_P(PhotometricLanes, KeptPointsGiveTheEquationsOfFreshOnes) {
+  const PhotometricCase& c = photometric_case();
+  KF_REQUIRE_CASE(c);
+  const kf_photometric_params params = all_params()[0];
+  const auto fresh = [&](PhotometricLevelData level, const Pose& T_W_C) {
+    level.data_version = 0;  // unknown: gathered again
+    return CpuIcpBackend().compute_photometric(level, T_W_C, params);
+  };
+  CpuIcpBackend backend;
+  PhotometricLevelData level = c.level();
+  level.data_version = 7;
+  const Pose moved = c.T_W_C * se3_exp((Vector6d() << 0.001, 0, 0, 0, 0.002, 0).finished());
+  for (const Pose& T_W_C : {c.T_W_C, moved, c.T_W_C})
+    EXPECT_TRUE(same_bits(backend.compute_photometric(level, T_W_C, params), fresh(level, T_W_C)));
+  PhotometricLevelData other = level;  // another frame's depth: other candidate points
+  other.depth_m = &c.frames.depth[0];
+  other.data_version = 8;
+  const NormalEquations other_eq = backend.compute_photometric(other, c.T_W_C, params);
+  EXPECT_TRUE(same_bits(other_eq, fresh(other, c.T_W_C)));
+  EXPECT_FALSE(same_bits(other_eq, fresh(level, c.T_W_C))) << "the two levels differ";
+}
+
 TEST(PhotometricLanes, ImagesOfTheWrongSizeAreRefused) {
   const PhotometricCase& c = photometric_case();
   KF_REQUIRE_CASE(c);

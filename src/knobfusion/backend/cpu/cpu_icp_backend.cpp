@@ -52,8 +52,8 @@ NormalEquations CpuIcpBackend::compute(const IcpLevelData& level, const Pose& T_
 NormalEquations CpuIcpBackend::compute_photometric(const PhotometricLevelData& level,
                                                    const Pose& T_W_C,
                                                    const kf_photometric_params& params) {
-  return reduce_rows(PhotometricTermContext(level, T_W_C, params), level.depth_m->width(),
-                     level.depth_m->height());
+  return reduce_rows(PhotometricTermContext(level, T_W_C, params, &photometric_points_),
+                     level.depth_m->width(), level.depth_m->height());
 }
 
 }  // namespace kf

@@ -1,4 +1,5 @@
 #pragma once
+#include "knobfusion/backend/cpu/cpu_photometric_terms.hpp"
 #include "knobfusion/backend/icp_backend.hpp"
 
 namespace kf {
@@ -12,6 +13,9 @@ class CpuIcpBackend final : public IcpBackend {
   // The same reduction over the photometric terms (cpu_photometric_terms.hpp), weight 1.
   NormalEquations compute_photometric(const PhotometricLevelData& level, const Pose& T_W_C,
                                       const kf_photometric_params& params) override;
+
+ private:
+  PhotometricPoints photometric_points_;  // the level's, kept over its iterations
 };
 
 }  // namespace kf

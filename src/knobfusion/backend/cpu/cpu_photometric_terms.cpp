@@ -36,15 +36,24 @@ HWY_INLINE Footprint footprint(MF keep, int width, VF u, VF v) {
           hn::Sub(v, hn::ConvertTo(df, y0))};
 }
 
+// An image's values at the four corners of each lane's footprint.
+struct Corners {
+  VF a, b, c, d;
+};
+
+HWY_INLINE Corners gather_corners(const float* image, const Footprint& f) {
+  const DF d;
+  return {hn::GatherIndex(d, image, f.a), hn::GatherIndex(d, image, f.b),
+          hn::GatherIndex(d, image, f.c), hn::GatherIndex(d, image, f.d)};
+}
+
 // kf_bilinear_scalar: (1 - ay) ((1 - ax) a + ax b) + ay ((1 - ax) c + ax d).
-HWY_INLINE VF bilinear(const float* image, const Footprint& f) {
+HWY_INLINE VF bilinear(const Corners& v, const Footprint& f) {
   const DF d;
   const VF one = hn::Set(d, 1.0f);
-  const VF a = hn::GatherIndex(d, image, f.a), b = hn::GatherIndex(d, image, f.b);
-  const VF c = hn::GatherIndex(d, image, f.c), e = hn::GatherIndex(d, image, f.d);
   const VF bx = hn::Sub(one, f.ax), by = hn::Sub(one, f.ay);
-  const VF top = hn::Add(hn::Mul(bx, a), hn::Mul(f.ax, b));
-  const VF bottom = hn::Add(hn::Mul(bx, c), hn::Mul(f.ax, e));
+  const VF top = hn::Add(hn::Mul(bx, v.a), hn::Mul(f.ax, v.b));
+  const VF bottom = hn::Add(hn::Mul(bx, v.c), hn::Mul(f.ax, v.d));
   return hn::Add(hn::Mul(by, top), hn::Mul(f.ay, bottom));
 }
 
@@ -57,32 +66,61 @@ HWY_INLINE VF transposed_row(const kf_pose& T, int r, const Vec3& v) {
 
 }  // namespace
 
-void PhotometricRowLanes(const PhotometricTermInputs& in, int y, IcpRowTerms& out) {
+void GatherPhotometricRowLanes(const PhotometricTermInputs& in, int y, PhotometricPoints& out) {
   const DF d;
   const DI di;
   const int n = static_cast<int>(hn::Lanes(d));
   const int width = in.width;
   const float* d_row = in.depth + static_cast<std::size_t>(y) * width;
   const float* i_row = in.intensity + static_cast<std::size_t>(y) * width;
+  const std::size_t base = static_cast<std::size_t>(y) * out.stride;
   const VF zero = hn::Zero(d);
   const VF ray_y = hn::Set(d, (static_cast<float>(y) - in.K.cy) / in.K.fy);
+  alignas(HWY_MAX_BYTES) float tail_d[HWY_MAX_BYTES / sizeof(float)];
+  alignas(HWY_MAX_BYTES) float tail_i[HWY_MAX_BYTES / sizeof(float)];
+  alignas(HWY_MAX_BYTES) float tail_ray[HWY_MAX_BYTES / sizeof(float)];
+  int count = 0;
+  for (int x0 = 0; x0 < width; x0 += n) {
+    const VF depth = hn::LoadU(d, row_or_padded_tail(d_row, x0, width, tail_d));
+    const VF intensity_C = hn::LoadU(d, row_or_padded_tail(i_row, x0, width, tail_i));
+    // !(d > 0): no reading; !(I_C >= 0): no (selected) intensity.
+    const MF keep = hn::And(hn::Gt(depth, zero), hn::Ge(intensity_C, zero));
+    if (hn::AllFalse(d, keep)) continue;
+    const VF ray = hn::LoadU(d, row_or_padded_tail(in.ray_x, x0, width, tail_ray));
+    const Compressor<> compact(keep);
+    const std::size_t k = base + static_cast<std::size_t>(count);
+    compact.store(hn::Iota(di, x0), di, out.x.data() + k);
+    compact.store(hn::Mul(ray, depth), d, out.p_C[0].data() + k);  // kf_backproject
+    compact.store(hn::Mul(ray_y, depth), d, out.p_C[1].data() + k);
+    compact.store(depth, d, out.p_C[2].data() + k);
+    count += static_cast<int>(compact.store(intensity_C, d, out.intensity.data() + k));
+  }
+  out.count[static_cast<std::size_t>(y)] = count;
+}
+
+void PhotometricRowLanes(const PhotometricTermInputs& in, const PhotometricPoints& points, int y,
+                         IcpRowTerms& out) {
+  const DF d;
+  const DI di;
+  const int n = static_cast<int>(hn::Lanes(d));
+  const int count = points.count[static_cast<std::size_t>(y)];
+  const std::size_t base = static_cast<std::size_t>(y) * points.stride;
+  const VF zero = hn::Zero(d);
   const VF max_u = hn::Set(d, static_cast<float>(in.K_V.width - 2));
   const VF max_v = hn::Set(d, static_cast<float>(in.K_V.height - 2));
   const VF min_gradient_sq = hn::Set(d, in.params.min_gradient_sq);
   const VF max_abs_residual = hn::Set(d, in.params.max_abs_residual);
   const VF fx = hn::Set(d, in.K_V.fx), fy = hn::Set(d, in.K_V.fy), one = hn::Set(d, 1.0f);
-  alignas(HWY_MAX_BYTES) float tail_d[HWY_MAX_BYTES / sizeof(float)];
-  alignas(HWY_MAX_BYTES) float tail_i[HWY_MAX_BYTES / sizeof(float)];
-  alignas(HWY_MAX_BYTES) float tail_ray[HWY_MAX_BYTES / sizeof(float)];
   out.count = 0;
-  for (int x0 = 0; x0 < width; x0 += n) {
-    const VF depth = hn::LoadU(d, row_or_padded_tail(d_row, x0, width, tail_d));
-    const VF intensity_C = hn::LoadU(d, row_or_padded_tail(i_row, x0, width, tail_i));
-    // !(d > 0): no reading; !(I_C >= 0): no (selected) intensity.
-    MF keep = hn::And(hn::Gt(depth, zero), hn::Ge(intensity_C, zero));
-    if (hn::AllFalse(d, keep)) continue;
-    const VF ray = hn::LoadU(d, row_or_padded_tail(in.ray_x, x0, width, tail_ray));
-    const Vec3 p_C{{hn::Mul(ray, depth), hn::Mul(ray_y, depth), depth}};
+  // The rows' arrays have room for a whole vector after their points: the lanes past `count`
+  // load padding and are masked off.
+  for (int k0 = 0; k0 < count; k0 += n) {
+    const std::size_t at = base + static_cast<std::size_t>(k0);
+    MF keep = hn::FirstN(d, static_cast<std::size_t>(count - k0));
+    const Vec3 p_C{{hn::LoadU(d, points.p_C[0].data() + at),
+                    hn::LoadU(d, points.p_C[1].data() + at),
+                    hn::LoadU(d, points.p_C[2].data() + at)}};
+    const VF intensity_C = hn::LoadU(d, points.intensity.data() + at);
     const Vec3 p_V = pose_apply(in.T_V_W, pose_apply(in.T_W_C, p_C));
     keep = hn::AndNot(hn::Le(p_V.v[2], zero), keep);  // kf_project: z <= 0 fails
     const auto [u, v] = project(LaneIntrinsics(in.K_V), p_V);
@@ -91,11 +129,14 @@ void PhotometricRowLanes(const PhotometricTermInputs& in, int y, IcpRowTerms& ou
     if (hn::AllFalse(d, keep)) continue;
     const Footprint f = footprint(keep, in.K_V.width, u, v);
     // kf_sample_intensity: any corner < 0 has no intensity.
-    for (const VI& corner : {f.a, f.b, f.c, f.d})
-      keep = hn::AndNot(hn::Lt(hn::GatherIndex(d, in.intensity_V, corner), zero), keep);
+    const Corners intensity_corners = gather_corners(in.intensity_V, f);
+    for (const VF& corner :
+         {intensity_corners.a, intensity_corners.b, intensity_corners.c, intensity_corners.d})
+      keep = hn::AndNot(hn::Lt(corner, zero), keep);
     if (hn::AllFalse(d, keep)) continue;
-    const VF intensity_V = bilinear(in.intensity_V, f);
-    const VF gx = bilinear(in.grad_x_V, f), gy = bilinear(in.grad_y_V, f);
+    const VF intensity_V = bilinear(intensity_corners, f);
+    const VF gx = bilinear(gather_corners(in.grad_x_V, f), f);
+    const VF gy = bilinear(gather_corners(in.grad_y_V, f), f);
     keep = hn::AndNot(hn::Lt(hn::Add(hn::Mul(gx, gx), hn::Mul(gy, gy)), min_gradient_sq), keep);
     const VF r = hn::Sub(intensity_V, intensity_C);
     keep = hn::AndNot(hn::Gt(hn::Abs(r), max_abs_residual), keep);
@@ -119,7 +160,7 @@ void PhotometricRowLanes(const PhotometricTermInputs& in, int y, IcpRowTerms& ou
                      hn::Sub(hn::Mul(p_C.v[0], a.v[1]), hn::Mul(p_C.v[1], a.v[0]))};
     const Compressor<> compact(keep);
     const int k = out.count;
-    compact.store(hn::Iota(di, x0), di, out.x.data() + k);
+    compact.store(hn::LoadU(di, points.x.data() + at), di, out.x.data() + k);
     for (int i = 0; i < 6; ++i) compact.store(J[i], d, out.J[i].data() + k);
     compact.store(r, d, out.r.data() + k);
     out.count += static_cast<int>(compact.store(one, d, out.w.data() + k));
@@ -131,16 +172,23 @@ HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
 #include "knobfusion/backend/photometric_equations.hpp"
 #include "knobfusion/backend/shared_conversions.hpp"
 #include "knobfusion/core/simd_target.hpp"
 
 namespace kf {
 
+HWY_EXPORT(GatherPhotometricRowLanes);
 HWY_EXPORT(PhotometricRowLanes);
 
 PhotometricTermContext::PhotometricTermContext(const PhotometricLevelData& level, const Pose& T_W_C,
-                                               const kf_photometric_params& params)
+                                               const kf_photometric_params& params,
+                                               PhotometricPoints* cache)
     : ray_x_(static_cast<std::size_t>(level.K.width)) {
   check_photometric_level(level);
   in_.depth = level.depth_m->data();
@@ -157,6 +205,27 @@ PhotometricTermContext::PhotometricTermContext(const PhotometricLevelData& level
   for (std::size_t x = 0; x < ray_x_.size(); ++x)
     ray_x_[x] = (static_cast<float>(x) - in_.K.cx) / in_.K.fx;
   in_.ray_x = ray_x_.data();
+  PhotometricPoints& points = cache != nullptr ? *cache : own_points_;
+  points_ = &points;
+  const int height = level.K.height;
+  if (level.data_version != 0 && points.data_version == level.data_version &&
+      points.stride == in_.width + kIcpTermPadding &&
+      points.count.size() == static_cast<std::size_t>(height))
+    return;
+  points.stride = in_.width + kIcpTermPadding;
+  points.count.assign(static_cast<std::size_t>(height), 0);
+  const std::size_t size = static_cast<std::size_t>(height) * points.stride;
+  // resize, not assign: the padding lanes are loaded but masked off, whatever they hold.
+  points.x.resize(size);
+  for (auto& c : points.p_C) c.resize(size);
+  points.intensity.resize(size);
+  const int grain = std::max(1, 4096 / std::max(1, in_.width));
+  tbb::parallel_for(tbb::blocked_range<int>(0, height, grain),
+                    [&](const tbb::blocked_range<int>& rows) {
+                      for (int y = rows.begin(); y < rows.end(); ++y)
+                        HWY_DYNAMIC_DISPATCH(GatherPhotometricRowLanes)(in_, y, points);
+                    });
+  points.data_version = level.data_version;
 }
 
 void PhotometricTermContext::row_terms_scalar(int y, IcpRowTerms& out) const {
@@ -186,7 +255,7 @@ void PhotometricTermContext::row_terms(int y, IcpRowTerms& out) const {
     return;
   }
   out.reserve(in_.width);
-  HWY_DYNAMIC_DISPATCH(PhotometricRowLanes)(in_, y, out);
+  HWY_DYNAMIC_DISPATCH(PhotometricRowLanes)(in_, *points_, y, out);
   out.pad();
 }
 
