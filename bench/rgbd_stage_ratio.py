@@ -1,14 +1,17 @@
 #!/usr/bin/env python3
 """The RGB-D tracker's track-stage time against the depth-only tracker's, side by side.
 
-Runs `knobfusion run` on one sequence with --track depth and --track rgbd, interleaved
-(depth rgbd depth rgbd ...), and prints each run's mean track-stage time from report.json, the
-per-pair ratios and their median. Both runs load colour (--color), so they see the same frames.
+Runs `knobfusion run` on one sequence with --track depth and --track rgbd (and --track rgbd with
+each --variant's extra flags), interleaved (depth rgbd [variants] depth rgbd ...), and prints
+each run's mean track-stage time from report.json, the per-pair ratios to the depth run of the
+same round and their medians. All runs load colour (--color), so they see the same frames.
 
-    bench/rgbd_stage_ratio.py [--binary build/knobfusion] [--pairs 5] [--frames 300] [DATASET]
+    bench/rgbd_stage_ratio.py [--binary build/knobfusion] [--pairs 5] [--frames 300]
+                              [--variant "--rgb-first-level 1" ...] [DATASET]
 """
 import argparse
 import json
+import shlex
 import statistics
 import subprocess
 import sys
@@ -16,9 +19,9 @@ import tempfile
 from pathlib import Path
 
 
-def track_ms(binary, dataset, frames, mode, out):
+def track_ms(binary, dataset, frames, flags, out):
     cmd = [binary, "run", dataset, "--out", out, "--no-mesh", "-q", "--previews", "0",
-           "--color", "--track", mode]
+           "--color"] + flags
     if frames:
         cmd += ["--frames", str(frames)]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -32,16 +35,26 @@ def main():
     parser.add_argument("--binary", default="build/knobfusion")
     parser.add_argument("--pairs", type=int, default=5)
     parser.add_argument("--frames", type=int, default=300)
+    parser.add_argument("--variant", action="append", default=[],
+                        help="extra flags for a further --track rgbd run in every round")
     args = parser.parse_args()
-    ratios = []
+    runs = {"rgbd": ["--track", "rgbd"]}
+    for variant in args.variant:
+        runs[f"rgbd {variant}"] = ["--track", "rgbd"] + shlex.split(variant)
+    ratios = {name: [] for name in runs}
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(args.pairs):
-            depth = track_ms(args.binary, args.dataset, args.frames, "depth", f"{tmp}/depth")
-            rgbd = track_ms(args.binary, args.dataset, args.frames, "rgbd", f"{tmp}/rgbd")
-            ratios.append(rgbd / depth)
-            print(f"pair {i + 1}: depth {depth:.2f} ms, rgbd {rgbd:.2f} ms, ratio {rgbd / depth:.3f}")
-    print(f"median ratio {statistics.median(ratios):.3f} (min {min(ratios):.3f}, "
-          f"max {max(ratios):.3f}, {len(ratios)} pairs)")
+            depth = track_ms(args.binary, args.dataset, args.frames, ["--track", "depth"],
+                             f"{tmp}/run")
+            line = [f"round {i + 1}: depth {depth:.2f} ms"]
+            for name, flags in runs.items():
+                ms = track_ms(args.binary, args.dataset, args.frames, flags, f"{tmp}/run")
+                ratios[name].append(ms / depth)
+                line.append(f"{name} {ms:.2f} ms (ratio {ms / depth:.3f})")
+            print(", ".join(line), flush=True)
+    for name, values in ratios.items():
+        print(f"{name}: median ratio {statistics.median(values):.3f} (min {min(values):.3f}, "
+              f"max {max(values):.3f}, {len(values)} pairs)")
 
 
 if __name__ == "__main__":

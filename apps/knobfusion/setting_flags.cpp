@@ -199,6 +199,10 @@ void SettingFlags::add_to(CLI::App* app) {
               d.icp.rgb_weight, [](PipelineConfig& c, const double& v) { c.icp.rgb_weight = v; });
   add<int>(icp, "--rgb-levels", "rgbd: the finest pyramid levels that use the photometric term",
            d.icp.rgb_levels, [](PipelineConfig& c, const int& v) { c.icp.rgb_levels = v; });
+  add<int>(icp, "--rgb-first-level",
+           "rgbd: the finest pyramid level that uses the photometric term (0: full resolution)",
+           d.icp.rgb_first_level,
+           [](PipelineConfig& c, const int& v) { c.icp.rgb_first_level = v; });
   add<float>(icp, "--rgb-max-residual",
              "rgbd: an intensity difference (in [0, 1]) beyond this is an outlier",
              d.icp.rgb_max_abs_residual,

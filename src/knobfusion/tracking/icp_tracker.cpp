@@ -43,6 +43,8 @@ void validate(const IcpTrackerConfig& c) {
   require_positive(c.rgb_max_abs_residual, "rgb_max_abs_residual");
   require_positive(c.rgb_min_gradient, "rgb_min_gradient", true);
   if (c.rgb_levels < 0) throw Error(fmt::format("ICP setting rgb_levels = {} < 0", c.rgb_levels));
+  if (c.rgb_first_level < 0)
+    throw Error(fmt::format("ICP setting rgb_first_level = {} < 0", c.rgb_first_level));
 }
 
 IcpTracker::IcpTracker(IcpTrackerConfig config, IcpBackend& backend)
@@ -258,22 +260,22 @@ TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult&
                         static_cast<int>(rgb->frame->levels.size()) >= levels &&
                         static_cast<int>(rgb->reference->levels.size()) >= levels;
   IcpLevelData finest;
-  NormalEquations rgb_finest;  // the photometric system at the estimate, finest level
+  // The photometric system at the estimate, on the finest level that has one.
+  NormalEquations rgb_finest;
   for (int level = levels - 1; level >= 0; --level) {
     const int iterations =
         config_.iterations[std::min<std::size_t>(level, config_.iterations.size() - 1)];
     const IcpLevelData data = level_data(frame, model, level);
-    const bool rgb_here = with_rgb && level < config_.rgb_levels;
+    const bool rgb_here =
+        with_rgb && level < config_.rgb_levels && level >= config_.rgb_first_level;
     PhotometricLevelData rgb_data;
     if (rgb_here) rgb_data = photometric_data(frame, *rgb, level);
     NormalEquations rgb_good;
     result.solve_matches =
         solve_level(data, rgb_here ? &rgb_data : nullptr, pass_settings(level, levels), iterations,
                     result.T_W_C, result.iterations, rgb_good);
-    if (level == 0) {
-      finest = data;
-      rgb_finest = rgb_good;
-    }
+    if (rgb_here) rgb_finest = rgb_good;
+    if (level == 0) finest = data;
   }
   result.photometric_terms = rgb_finest.count;
   // The quality pass reuses the finest level's images (same data_version: no new upload).

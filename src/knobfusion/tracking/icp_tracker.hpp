@@ -72,11 +72,13 @@ struct IcpTrackerConfig {
 
   // RGB-D tracking (--track rgbd): the photometric term of shared/photometric.h against the
   // previous tracked frame's intensity (docs/tracking.md says why not the model's), added to
-  // ICP's as  E = mean ICP r^2 + rgb_weight * mean photometric r^2  on the finest rgb_levels
-  // levels. Needs colour at the depth's size; a frame without it is tracked on depth alone.
+  // ICP's as  E = mean ICP r^2 + rgb_weight * mean photometric r^2  on the levels
+  // rgb_first_level .. rgb_levels - 1 (0 is the finest). Needs colour at the depth's size; a
+  // frame without it is tracked on depth alone.
   bool use_color = false;
   double rgb_weight = 3e-3;  // m^2 per squared intensity unit (intensity in [0, 1])
   int rgb_levels = 5;
+  int rgb_first_level = 0;
   float rgb_max_abs_residual = 0.3f;  // an intensity difference beyond this is an outlier
   // |grad I| per pixel, in the frame's own image and in the reference where the frame's point
   // lands: flatter texture carries no term (and costs nothing: intensity_pyramid's selected).

@@ -16,13 +16,15 @@ struct DegenerateRun {
   RunSummary summary;
   double ate_m = 0;
   std::size_t degenerate = 0, with_photometric = 0, tracked = 0;
+  long photometric_terms = 0;  // over all frames
 };
 
-DegenerateRun run_wall(bool rgbd) {
+DegenerateRun run_wall(bool rgbd, int rgb_first_level = 0) {
   const synth::SyntheticSequence sequence(
       synth::parse_synthetic_spec("synthetic:scene=wall,trajectory=slide,frames=90"));
   PipelineConfig config;
   config.icp.use_color = rgbd;
+  config.icp.rgb_first_level = rgb_first_level;
   const auto pipeline = test::make_cpu_pipeline(config, sequence.intrinsics());
   DegenerateRun run;
   run.summary = test::run_quietly(*pipeline, sequence);
@@ -32,6 +34,7 @@ DegenerateRun run_wall(bool rgbd) {
     ++run.tracked;
     run.degenerate += log.result.tracking.depth_degenerate;
     run.with_photometric += log.result.tracking.photometric_terms > 1000;
+    run.photometric_terms += log.result.tracking.photometric_terms;
   }
   return run;
 }
@@ -54,6 +57,22 @@ TEST(DegenerateTracking, DepthOnlySlidesAlongAPanelWhereRgbdHolds) {
   EXPECT_EQ(rgbd.with_photometric, rgbd.tracked);
   // The geometry is just as degenerate for the RGB-D tracker: the report is about the depth.
   EXPECT_GE(rgbd.degenerate, rgbd.tracked * 9 / 10);
+}
+
+// --rgb-first-level 1: the photometric term on the coarser levels only, the finest level refined
+// by depth alone (which has no information along the panel, so it keeps the coarse levels'
+// estimate there).
+TEST(DegenerateTracking, CoarseLevelsPhotometricAloneAlsoHold) {
+  const DegenerateRun all = run_wall(true);
+  const DegenerateRun coarse = run_wall(true, 1);
+  std::cout << "ATE RGB-D on levels 0.. " << all.ate_m * 1000 << " mm, on levels 1.. "
+            << coarse.ate_m * 1000 << " mm\n";
+  EXPECT_EQ(coarse.summary.tracking_failures, 0u);
+  EXPECT_LT(coarse.ate_m, 0.015);  // measured 6.7 mm
+  // The terms reported are level 1's: a quarter of the pixels, but the panel's edges are as
+  // long there in pixels (measured 55% of level 0's terms).
+  EXPECT_EQ(coarse.with_photometric, coarse.tracked);
+  EXPECT_LT(coarse.photometric_terms, all.photometric_terms * 3 / 4);
 }
 
 }  // namespace
