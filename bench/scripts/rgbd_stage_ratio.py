@@ -6,7 +6,7 @@ each --variant's extra flags), interleaved (depth rgbd [variants] depth rgbd ...
 each run's mean track-stage time from report.json, the per-pair ratios to the depth run of the
 same round and their medians. All runs load colour (--color), so they see the same frames.
 
-    bench/rgbd_stage_ratio.py [--binary build/knobfusion] [--pairs 5] [--frames 300]
+    bench/scripts/rgbd_stage_ratio.py [--binary build/knobfusion] [--pairs 5] [--frames 300]
                               [--variant "--rgb-first-level 1" ...] [DATASET]
 """
 import argparse
