@@ -207,6 +207,9 @@ void SettingFlags::add_to(CLI::App* app) {
              "rgbd: an intensity difference (in [0, 1]) beyond this is an outlier",
              d.icp.rgb_max_abs_residual,
              [](PipelineConfig& c, const float& v) { c.icp.rgb_max_abs_residual = v; });
+  add<float>(icp, "--rgb-huber",
+             "rgbd: Huber scale of the intensity residual (robust weights; 0: off)",
+             d.icp.rgb_huber, [](PipelineConfig& c, const float& v) { c.icp.rgb_huber = v; });
   add<float>(icp, "--rgb-min-gradient",
              "rgbd: pixels of the reference with a flatter intensity (per pixel) carry no term",
              d.icp.rgb_min_gradient,

@@ -13,6 +13,7 @@
 #ifndef KF_SHARED_PHOTOMETRIC_H
 #define KF_SHARED_PHOTOMETRIC_H
 
+#include "knobfusion/shared/icp.h" /* kf_huber_weight */
 #include "knobfusion/shared/projection.h"
 #include "knobfusion/shared/types.h"
 
@@ -20,6 +21,7 @@
 typedef struct {
   float max_abs_residual; /* a larger intensity difference is an outlier (occlusion, glare) */
   float min_gradient_sq;  /* |grad I_V|^2 below this carries no information: no term */
+  float huber_delta; /* Huber scale of the residual (IRLS weight, kf_huber_weight); <= 0: off */
 } kf_photometric_params;
 
 /* Bilinear lookup of a scalar image at (u, v) (gradient images are signed: no validity test). */
@@ -46,7 +48,9 @@ KF_FN int kf_sample_intensity(KF_GLOBAL const float* image, int width, float u, 
 /* The term of point p_C (intensity_C >= 0) against the reference view V (its inverse pose
  * T_V_W, intrinsics K_V, intensity and gradient images of K_V's size). Returns 1 and writes
  * J[6] and r when the point projects inside V onto valid intensity with enough gradient and
- * the residual is not an outlier. */
+ * the residual is not an outlier. The Huber weight w of the residual is folded in as sqrt(w) J
+ * and sqrt(w) r, as kf_icp_point_term folds its weights: a plain sum of the terms is the
+ * weighted system. */
 KF_FN int kf_photometric_term(kf_float3 p_C, float intensity_C, kf_pose T_W_C, kf_pose T_V_W,
                               kf_intrinsics K_V, KF_GLOBAL const float* intensity_V,
                               KF_GLOBAL const float* grad_x_V, KF_GLOBAL const float* grad_y_V,
@@ -77,6 +81,12 @@ KF_FN int kf_photometric_term(kf_float3 p_C, float intensity_C, kf_pose T_W_C, k
                             T_W_C.m[2] * g_W.x + T_W_C.m[6] * g_W.y + T_W_C.m[10] * g_W.z);
   kf_point_update_jacobian(p_C, a, J);
   *r = residual;
+  const float w = kf_huber_weight(residual, params.huber_delta);
+  if (w < 1.0f) {
+    const float s = KF_SQRT(w);
+    for (int i = 0; i < 6; ++i) J[i] *= s;
+    *r *= s;
+  }
   return 1;
 }
 

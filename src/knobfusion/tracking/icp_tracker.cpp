@@ -41,6 +41,7 @@ void validate(const IcpTrackerConfig& c) {
   require_positive(c.degenerate_condition, "degenerate_condition", true);
   require_positive(c.rgb_weight, "rgb_weight", true);
   require_positive(c.rgb_max_abs_residual, "rgb_max_abs_residual");
+  require_positive(c.rgb_huber, "rgb_huber", true);
   require_positive(c.rgb_min_gradient, "rgb_min_gradient", true);
   if (c.rgb_levels < 0) throw Error(fmt::format("ICP setting rgb_levels = {} < 0", c.rgb_levels));
   if (c.rgb_first_level < 0)
@@ -198,7 +199,8 @@ PhotometricLevelData IcpTracker::photometric_data(const DepthPyramid& frame,
 }
 
 kf_photometric_params IcpTracker::photometric_params() const {
-  return {config_.rgb_max_abs_residual, config_.rgb_min_gradient * config_.rgb_min_gradient};
+  return {config_.rgb_max_abs_residual, config_.rgb_min_gradient * config_.rgb_min_gradient,
+          config_.rgb_huber};
 }
 
 long IcpTracker::solve_level(const IcpLevelData& data, const PhotometricLevelData* photometric,

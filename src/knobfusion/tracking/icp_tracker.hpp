@@ -80,6 +80,8 @@ struct IcpTrackerConfig {
   int rgb_levels = 5;
   int rgb_first_level = 0;
   float rgb_max_abs_residual = 0.3f;  // an intensity difference beyond this is an outlier
+  // Huber scale of the intensity residual (IRLS weights, shared/photometric.h); 0: off.
+  float rgb_huber = 0.0f;
   // |grad I| per pixel, in the frame's own image and in the reference where the frame's point
   // lands: flatter texture carries no term (and costs nothing: intensity_pyramid's selected).
   float rgb_min_gradient = 0.02f;

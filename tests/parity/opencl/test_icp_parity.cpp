@@ -165,7 +165,9 @@ TEST_P(IcpParity, PhotometricEquationsMatchTheCpuBackend) {
     OpenClIcpBackend device(test::parity_device(), knobs, scene->K.width, scene->K.height);
     CpuIcpBackend cpu;
     for (int level : {0, 2}) {
-      const kf_photometric_params params{level == 0 ? 0.3f : 2.0f, level == 0 ? 1e-4f : 0.f};
+      // Level 2 with Huber weights on.
+      const kf_photometric_params params{level == 0 ? 0.3f : 2.0f, level == 0 ? 1e-4f : 0.f,
+                                         level == 0 ? 0.f : 0.02f};
       const PhotometricLevelData data = photometric_data(c, p, level, version++);
       const NormalEquations reference = photometric_equations(data, c.T_estimate, params);
       const NormalEquations a = cpu.compute_photometric(data, c.T_estimate, params);

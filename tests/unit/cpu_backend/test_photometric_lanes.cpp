@@ -63,9 +63,14 @@ bool same_bits(const NormalEquations& a, const NormalEquations& b) {
          std::memcmp(&a.sq_residual, &b.sq_residual, sizeof(double)) == 0 && a.count == b.count;
 }
 
-// Gates that drop some terms (residual, gradient) and gates that drop none.
+// Gates that drop some terms (residual, gradient) and gates that drop none; Huber weights off
+// and on (at 0.01 most terms are weighted).
 std::vector<kf_photometric_params> all_params() {
-  return {{0.3f, 0.0004f}, {0.05f, 0.0f}, {2.0f, 0.01f}};
+  return {{0.3f, 0.0004f, 0.0f},
+          {0.05f, 0.0f, 0.0f},
+          {2.0f, 0.01f, 0.0f},
+          {0.3f, 0.0004f, 0.01f},
+          {2.0f, 0.0f, 0.05f}};
 }
 
 class PhotometricLanes : public ::testing::TestWithParam<SimdTarget> {

@@ -47,7 +47,7 @@ TEST(PhotometricEquations, GaussNewtonRecoversASmallMotionOverATexturedPlane) {
   render(K, T_W_true, depth_C, intensity_C);
 
   Pose T = T_W_V;  // start at the reference pose: 1-2 cm and ~0.6 degrees off
-  const kf_photometric_params params{0.3f, 0.0f};
+  const kf_photometric_params params{0.3f, 0.0f, 0.0f};
   PhotometricLevelData level;
   level.depth_m = &depth_C;
   level.intensity = &intensity_C;

@@ -29,7 +29,7 @@ struct TexturedView {
       }
   }
   bool term(const Eigen::Vector3f& p_C, float intensity_C, const Pose& T_W_C, const Pose& T_W_V,
-            float J[6], float& r, kf_photometric_params params = {1.0f, 0.0f}) const {
+            float J[6], float& r, kf_photometric_params params = {1.0f, 0.0f, 0.0f}) const {
     return kf_photometric_term({p_C.x(), p_C.y(), p_C.z()}, intensity_C, to_kf_pose(T_W_C),
                                to_kf_pose(T_W_V.inverse()), to_kf_intrinsics(K), intensity.data(),
                                grad_x.data(), grad_y.data(), params, J, &r) != 0;
@@ -78,12 +78,31 @@ TEST(PhotometricTerm, NoTermOutsideTheViewOnInvalidPixelsFlatTextureOrOutliers) 
   EXPECT_FALSE(view.term({0.f, 0.f, -1.f}, 0.5f, I, I, J, r));                     // behind
   EXPECT_FALSE(view.term(view.K.backproject(70.f, 10.f, 1.f), 0.5f, I, I, J, r));  // outside
   EXPECT_FALSE(view.term(view.K.backproject(20.f, 10.f, 1.f), -1.f, I, I, J, r));  // no I_C
-  EXPECT_FALSE(view.term(view.K.backproject(20.f, 10.f, 1.f), 0.5f, I, I, J, r, {0.01f, 0.f}));
-  EXPECT_FALSE(view.term(view.K.backproject(20.f, 10.f, 1.f), 0.5f, I, I, J, r, {1.f, 1e-3f}));
+  EXPECT_FALSE(view.term(view.K.backproject(20.f, 10.f, 1.f), 0.5f, I, I, J, r, {0.01f, 0.f, 0.f}));
+  EXPECT_FALSE(view.term(view.K.backproject(20.f, 10.f, 1.f), 0.5f, I, I, J, r, {1.f, 1e-3f, 0.f}));
   view.intensity[21 + 10 * 64] = -1.f;  // a pixel without intensity in the footprint
   EXPECT_FALSE(view.term(view.K.backproject(20.5f, 10.5f, 1.f), 0.5f, I, I, J, r));
   const Pose nan_pose = se3_exp(Vector6d::Constant(std::nan("")));
   EXPECT_FALSE(view.term(view.K.backproject(20.f, 10.f, 1.f), 0.5f, nan_pose, I, J, r));
+}
+
+// Huber weights (IRLS): a residual beyond delta has weight delta / |r|, folded in as sqrt(w)
+// J and sqrt(w) r; within delta (or with delta 0, off) the term is the unweighted one.
+TEST(PhotometricTerm, HuberWeightScalesTheTermBySqrtOfTheWeightBeyondItsScale) {
+  const TexturedView view;
+  const Pose I = Pose::Identity();
+  const Eigen::Vector3f p_C = view.K.backproject(20.f, 10.f, 1.f);
+  float J0[6], r0;
+  ASSERT_TRUE(view.term(p_C, 0.1f, I, I, J0, r0, {1.0f, 0.0f, 0.0f}));
+  ASSERT_GT(std::abs(r0), 0.1f);
+  float J[6], r;
+  ASSERT_TRUE(view.term(p_C, 0.1f, I, I, J, r, {1.0f, 0.0f, std::abs(r0) * 2}));  // within
+  EXPECT_EQ(r, r0);
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(J[k], J0[k]);
+  const float delta = std::abs(r0) / 4;  // w = 1/4: sqrt(w) = 1/2
+  ASSERT_TRUE(view.term(p_C, 0.1f, I, I, J, r, {1.0f, 0.0f, delta}));
+  EXPECT_FLOAT_EQ(r, r0 * 0.5f);
+  for (int k = 0; k < 6; ++k) EXPECT_FLOAT_EQ(J[k], J0[k] * 0.5f);
 }
 
 }  // namespace

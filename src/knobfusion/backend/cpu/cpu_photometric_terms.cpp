@@ -110,6 +110,8 @@ void PhotometricRowLanes(const PhotometricTermInputs& in, const PhotometricPoint
   const VF max_v = hn::Set(d, static_cast<float>(in.K_V.height - 2));
   const VF min_gradient_sq = hn::Set(d, in.params.min_gradient_sq);
   const VF max_abs_residual = hn::Set(d, in.params.max_abs_residual);
+  const bool huber_on = in.params.huber_delta > 0.0f;  // kf_huber_weight: delta <= 0 is off
+  const VF huber_delta = hn::Set(d, in.params.huber_delta);
   const VF fx = hn::Set(d, in.K_V.fx), fy = hn::Set(d, in.K_V.fy), one = hn::Set(d, 1.0f);
   out.count = 0;
   // The rows' arrays have room for a whole vector after their points: the lanes past `count`
@@ -138,7 +140,7 @@ void PhotometricRowLanes(const PhotometricTermInputs& in, const PhotometricPoint
     const VF gx = bilinear(gather_corners(in.grad_x_V, f), f);
     const VF gy = bilinear(gather_corners(in.grad_y_V, f), f);
     keep = hn::AndNot(hn::Lt(hn::Add(hn::Mul(gx, gx), hn::Mul(gy, gy)), min_gradient_sq), keep);
-    const VF r = hn::Sub(intensity_V, intensity_C);
+    VF r = hn::Sub(intensity_V, intensity_C);
     keep = hn::AndNot(hn::Gt(hn::Abs(r), max_abs_residual), keep);
     if (hn::AllFalse(d, keep)) continue;
     const VF inv_z = hn::Div(one, p_V.v[2]);
@@ -152,12 +154,22 @@ void PhotometricRowLanes(const PhotometricTermInputs& in, const PhotometricPoint
     const Vec3 a{{transposed_row(in.T_W_C, 0, g_W), transposed_row(in.T_W_C, 1, g_W),
                   transposed_row(in.T_W_C, 2, g_W)}};
     // kf_point_update_jacobian: J = [a, p_C x a].
-    const VF J[6] = {a.v[0],
-                     a.v[1],
-                     a.v[2],
-                     hn::Sub(hn::Mul(p_C.v[1], a.v[2]), hn::Mul(p_C.v[2], a.v[1])),
-                     hn::Sub(hn::Mul(p_C.v[2], a.v[0]), hn::Mul(p_C.v[0], a.v[2])),
-                     hn::Sub(hn::Mul(p_C.v[0], a.v[1]), hn::Mul(p_C.v[1], a.v[0]))};
+    VF J[6] = {a.v[0],
+               a.v[1],
+               a.v[2],
+               hn::Sub(hn::Mul(p_C.v[1], a.v[2]), hn::Mul(p_C.v[2], a.v[1])),
+               hn::Sub(hn::Mul(p_C.v[2], a.v[0]), hn::Mul(p_C.v[0], a.v[2])),
+               hn::Sub(hn::Mul(p_C.v[0], a.v[1]), hn::Mul(p_C.v[1], a.v[0]))};
+    if (huber_on) {
+      // kf_huber_weight (1 inside +-delta, delta / |r| outside), folded in as sqrt(w) J and
+      // sqrt(w) r where it is below 1 (a NaN weight leaves the term unscaled, as in the scalar).
+      const VF abs_r = hn::Abs(r);
+      const VF w = hn::IfThenElse(hn::Le(abs_r, huber_delta), one, hn::Div(huber_delta, abs_r));
+      const MF scaled = hn::Lt(w, one);
+      const VF s = hn::Sqrt(hn::IfThenElse(scaled, w, one));
+      for (VF& j : J) j = hn::IfThenElse(scaled, hn::Mul(j, s), j);
+      r = hn::IfThenElse(scaled, hn::Mul(r, s), r);
+    }
     const Compressor<> compact(keep);
     const int k = out.count;
     compact.store(hn::LoadU(di, points.x.data() + at), di, out.x.data() + k);
