@@ -261,6 +261,25 @@ HWY_INLINE VF sdf_to_float(VI word) {
                  hn::Set(DF(), 1.0f / KF_SDF_SCALE));
 }
 
+// ---- Residual weights (shared/icp.h) ----
+
+// kf_huber_weight(r, delta) for delta > 0 (the callers test delta <= 0, off, once): 1 inside
+// +-delta, delta / |r| outside.
+HWY_INLINE VF huber_weight(VF r, VF delta) {
+  const VF a = hn::Abs(r);
+  return hn::IfThenElse(hn::Le(a, delta), hn::Set(DF(), 1.0f), hn::Div(delta, a));
+}
+
+// A weight folded into a term as kf_icp_point_term and kf_photometric_term fold it: J[6] and r
+// scaled by sqrt(w) in the lanes where w < 1 (a NaN weight leaves the term unscaled).
+HWY_INLINE void fold_weight(VF w, VF* J, VF& r) {
+  const VF one = hn::Set(DF(), 1.0f);
+  const MF scaled = hn::Lt(w, one);
+  const VF s = hn::Sqrt(hn::IfThenElse(scaled, w, one));
+  for (int i = 0; i < 6; ++i) J[i] = hn::IfThenElse(scaled, hn::Mul(J[i], s), J[i]);
+  r = hn::IfThenElse(scaled, hn::Mul(r, s), r);
+}
+
 }  // namespace kf::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 

@@ -8,8 +8,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
-#include <algorithm>
-
 #include "knobfusion/backend/cpu/cpu_icp_sums.hpp"
 #include "knobfusion/backend/cpu/cpu_icp_terms.hpp"
 #include "knobfusion/backend/cpu/cpu_photometric_terms.hpp"
@@ -22,10 +20,8 @@ namespace {
 // rows split and joined in a fixed tree.
 template <class Context>
 NormalEquations reduce_rows(const Context& context, int width, int height) {
-  // Tasks of at least ~4k pixels: the coarse levels are too small to split.
-  const int grain = std::max(1, 4096 / std::max(1, width));
   const IcpSums total = tbb::parallel_deterministic_reduce(
-      tbb::blocked_range<int>(0, height, grain), IcpSums{},
+      tbb::blocked_range<int>(0, height, icp_row_grain(width)), IcpSums{},
       [&](const tbb::blocked_range<int>& rows, IcpSums sums) {
         IcpRowTerms row;
         for (int y = rows.begin(); y < rows.end(); ++y) {

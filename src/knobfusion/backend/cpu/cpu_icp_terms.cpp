@@ -95,10 +95,8 @@ HWY_INLINE VF point_weight(const kf_icp_params& params, VF r, VF depth_m) {
   const DF d;
   const VF zero = hn::Zero(d), one = hn::Set(d, 1.0f);
   VF w = one;
-  if (params.robust_kernel == KF_ICP_ROBUST_HUBER && !(params.robust_scale_m <= 0.0f)) {
-    const VF delta = hn::Set(d, params.robust_scale_m), a = hn::Abs(r);
-    w = hn::IfThenElse(hn::Le(a, delta), one, hn::Div(delta, a));
-  }
+  if (params.robust_kernel == KF_ICP_ROBUST_HUBER && !(params.robust_scale_m <= 0.0f))
+    w = huber_weight(r, hn::Set(d, params.robust_scale_m));
   if (params.robust_kernel == KF_ICP_ROBUST_TUKEY && !(params.robust_scale_m <= 0.0f)) {
     const VF t = hn::Div(r, hn::Set(d, params.robust_scale_m));
     const VF tt = hn::Mul(t, t), s = hn::Sub(one, tt);
@@ -203,17 +201,11 @@ void RowTermsLanes(const IcpTermInputs& in, int y, IcpRowTerms& out) {
       // unscaled), one below 1 scales J and r by its square root.
       const VF w_point = point_weight(params, r, p_C.v[2]);
       keep = hn::AndNot(hn::Le(w_point, zero), keep);
-      const MF scaled = hn::Lt(w_point, one);
-      const VF s = hn::Sqrt(hn::IfThenElse(scaled, w_point, one));
-      for (VF& j : J) j = hn::IfThenElse(scaled, hn::Mul(j, s), j);
-      r = hn::IfThenElse(scaled, hn::Mul(r, s), r);
+      fold_weight(w_point, J, r);
       if (hn::AllFalse(d, keep)) continue;
     }
-    VF w = one;  // kf_huber_weight: a <= delta ? 1 : delta / a
-    if (in.huber_delta_m > 0.0f) {
-      const VF delta = hn::Set(d, in.huber_delta_m), a = hn::Abs(r);
-      w = hn::IfThenElse(hn::Le(a, delta), one, hn::Div(delta, a));
-    }
+    // The backend's own Huber weight (IcpPassSettings::huber_delta_m), kept apart from J and r.
+    const VF w = in.huber_delta_m > 0.0f ? huber_weight(r, hn::Set(d, in.huber_delta_m)) : one;
     // The accepted lanes, compacted (whole vectors are stored: the row's padding has room).
     const Compressor<> compact(keep);
     const int k = out.count;

@@ -5,6 +5,7 @@
 // function's float operations in the same order (tests/unit/cpu_backend compares every term
 // with the shared function, bit for bit, on every target); for KF_SIMD=scalar the shared
 // function itself, pixel by pixel.
+#include <algorithm>
 #include <vector>
 
 #include "knobfusion/backend/icp_backend.hpp"
@@ -17,6 +18,12 @@ namespace kf {
 // After a row, the arrays hold `count` terms followed by at least kIcpTermPadding zeros (the
 // reduction reads whole groups of kIcpTermPadding terms).
 inline constexpr int kIcpTermPadding = 16;
+
+// Rows per TBB task over a level `width` pixels wide: tasks of at least ~4k pixels, so that the
+// coarse levels are not split at all.
+inline int icp_row_grain(int width) {
+  return std::max(1, 4096 / std::max(1, width));
+}
 
 struct IcpRowTerms {
   std::vector<int> x;

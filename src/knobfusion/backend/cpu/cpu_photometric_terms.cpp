@@ -160,16 +160,7 @@ void PhotometricRowLanes(const PhotometricTermInputs& in, const PhotometricPoint
                hn::Sub(hn::Mul(p_C.v[1], a.v[2]), hn::Mul(p_C.v[2], a.v[1])),
                hn::Sub(hn::Mul(p_C.v[2], a.v[0]), hn::Mul(p_C.v[0], a.v[2])),
                hn::Sub(hn::Mul(p_C.v[0], a.v[1]), hn::Mul(p_C.v[1], a.v[0]))};
-    if (huber_on) {
-      // kf_huber_weight (1 inside +-delta, delta / |r| outside), folded in as sqrt(w) J and
-      // sqrt(w) r where it is below 1 (a NaN weight leaves the term unscaled, as in the scalar).
-      const VF abs_r = hn::Abs(r);
-      const VF w = hn::IfThenElse(hn::Le(abs_r, huber_delta), one, hn::Div(huber_delta, abs_r));
-      const MF scaled = hn::Lt(w, one);
-      const VF s = hn::Sqrt(hn::IfThenElse(scaled, w, one));
-      for (VF& j : J) j = hn::IfThenElse(scaled, hn::Mul(j, s), j);
-      r = hn::IfThenElse(scaled, hn::Mul(r, s), r);
-    }
+    if (huber_on) fold_weight(huber_weight(r, huber_delta), J, r);  // kf_photometric_term's
     const Compressor<> compact(keep);
     const int k = out.count;
     compact.store(hn::LoadU(di, points.x.data() + at), di, out.x.data() + k);
@@ -186,8 +177,6 @@ HWY_AFTER_NAMESPACE();
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-
-#include <algorithm>
 
 #include "knobfusion/backend/photometric_equations.hpp"
 #include "knobfusion/backend/shared_conversions.hpp"
@@ -231,8 +220,7 @@ PhotometricTermContext::PhotometricTermContext(const PhotometricLevelData& level
   points.x.resize(size);
   for (auto& c : points.p_C) c.resize(size);
   points.intensity.resize(size);
-  const int grain = std::max(1, 4096 / std::max(1, in_.width));
-  tbb::parallel_for(tbb::blocked_range<int>(0, height, grain),
+  tbb::parallel_for(tbb::blocked_range<int>(0, height, icp_row_grain(in_.width)),
                     [&](const tbb::blocked_range<int>& rows) {
                       for (int y = rows.begin(); y < rows.end(); ++y)
                         HWY_DYNAMIC_DISPATCH(GatherPhotometricRowLanes)(in_, y, points);
