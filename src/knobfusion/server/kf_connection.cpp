@@ -145,6 +145,9 @@ void serve_kf_connection(Socket socket, ServerContext& ctx) {
     send_error_now(socket, refused, 1.0);
     return ctx.client_dropped(peer, refused.reason);
   }
+  if (const int bytes = ctx.options.reply_send_buffer_bytes; bytes > 0)
+    if (const std::string why = set_send_buffer(socket, bytes); !why.empty())
+      log_event("{}: cannot set the send buffer to {} bytes ({})", peer, bytes, why);
   const PinholeIntrinsics K = hello->K;
   const auto max_payload = static_cast<std::uint32_t>(max_frame_payload(K));
   write_all(socket,

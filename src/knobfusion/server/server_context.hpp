@@ -31,6 +31,9 @@ struct ServerOptions {
   double write_timeout_s = 10;   // a viewer not reading this long, or a producer's last replies
   int max_connections = 16;      // producer-port connections at once (including refused ones)
   int max_viewers = 32;
+  // SO_SNDBUF of a producer's connection; 0 leaves the kernel's autotuning, which may buffer
+  // megabytes of replies that a slow reader then gets late instead of dropped in the outbox.
+  int reply_send_buffer_bytes = 0;
   SessionOptions session;
   std::string source;  // serve --source: a camera or sequence fed inside the process
   DatasetOptions source_dataset;

@@ -146,6 +146,11 @@ std::string peer_address(const Socket& socket) {
   return fmt::format("{}:{}", peer_ip(socket), ntohs(addr.sin_port));
 }
 
+std::string set_send_buffer(const Socket& s, int bytes) {
+  if (setsockopt(s.fd(), SOL_SOCKET, SO_SNDBUF, &bytes, sizeof bytes) == 0) return "";
+  return errno_text();
+}
+
 Socket accept_with_timeout(const Socket& listener, int timeout_ms) {
   pollfd p{listener.fd(), POLLIN, 0};
   if (::poll(&p, 1, timeout_ms) <= 0) return Socket();

@@ -50,6 +50,8 @@ std::string peer_ip(const Socket& socket);
 
 // Waits up to timeout_ms for a connection; an invalid Socket when none arrived.
 Socket accept_with_timeout(const Socket& listener, int timeout_ms);
+// Fixes SO_SNDBUF (no autotuning); "" or why it failed.
+std::string set_send_buffer(const Socket& s, int bytes);
 
 enum class IoStatus { kOk, kClosed, kTruncated, kTimeout, kStopped, kError };
 const char* to_string(IoStatus status);

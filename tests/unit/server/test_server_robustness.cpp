@@ -220,12 +220,15 @@ TEST_F(ServerRobustness, AFullQueueDropsFramesButAnswersEveryOne) {
 TEST_F(ServerRobustness, AProducerThatDoesNotReadIsStillFusedAndItsResultsCounted) {
   ServerOptions o = small_server_options(dir_.file("unread_out"));
   o.session.queue_capacity = 64;
+  // A fixed send buffer: with the kernel's autotuning (tcp_wmem's maximum differs between
+  // machines) all 400 replies could wait in socket buffers and none in the outbox.
+  o.reply_send_buffer_bytes = 4096;
   start(o);
   const auto sequence = small_sequence();
   // A small receive window (set before connecting, so that it is the one advertised): the
   // server's writes block after a few results.
   Socket s(::socket(AF_INET, SOCK_STREAM, 0));
-  const int window = 16384;
+  const int window = 4096;
   ASSERT_EQ(setsockopt(s.fd(), SOL_SOCKET, SO_RCVBUF, &window, sizeof window), 0);
   sockaddr_in to{};
   to.sin_family = AF_INET;
