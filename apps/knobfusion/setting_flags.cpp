@@ -203,6 +203,10 @@ void SettingFlags::add_to(CLI::App* app) {
            "rgbd: the finest pyramid level that uses the photometric term (0: full resolution)",
            d.icp.rgb_first_level,
            [](PipelineConfig& c, const int& v) { c.icp.rgb_first_level = v; });
+  add<double>(icp, "--rgb-lm-lambda",
+              "rgbd: Levenberg-Marquardt damping at the start of a level with the photometric term",
+              d.icp.rgb_lm_initial_lambda,
+              [](PipelineConfig& c, const double& v) { c.icp.rgb_lm_initial_lambda = v; });
   add<float>(icp, "--rgb-max-residual",
              "rgbd: an intensity difference (in [0, 1]) beyond this is an outlier",
              d.icp.rgb_max_abs_residual,

@@ -33,6 +33,7 @@ void validate(const IcpTrackerConfig& c) {
   require_positive(c.dist_sq_fine_m2, "dist_sq_fine_m2");
   require_positive(c.termination, "termination", true);
   require_positive(c.lm_initial_lambda, "lm_initial_lambda", true);
+  require_positive(c.rgb_lm_initial_lambda, "rgb_lm_initial_lambda", true);
   require_positive(c.iteration_max_translation_m, "iteration_max_translation_m");
   require_positive(c.iteration_max_rotation_deg, "iteration_max_rotation_deg");
   require_positive(c.quality_dist_sq_m2, "quality_dist_sq_m2");
@@ -206,7 +207,9 @@ kf_photometric_params IcpTracker::photometric_params() const {
 long IcpTracker::solve_level(const IcpLevelData& data, const PhotometricLevelData* photometric,
                              const IcpPassSettings& pass, int iterations, Pose& T_good,
                              int& iterations_done, NormalEquations& rgb_good) {
-  double lambda = config_.lm_initial_lambda, f_good = 1e30;
+  double lambda =
+      photometric != nullptr ? config_.rgb_lm_initial_lambda : config_.lm_initial_lambda;
+  double f_good = 1e30;
   long count_good = 0;
   NormalEquations eq_good;
   Pose T = T_good;

@@ -79,6 +79,9 @@ struct IcpTrackerConfig {
   double rgb_weight = 3e-3;  // m^2 per squared intensity unit (intensity in [0, 1])
   int rgb_levels = 5;
   int rgb_first_level = 0;
+  // lm_initial_lambda on the levels with the photometric term: the joint minimum there lies
+  // 1-3 mm from the coarser level's, and less damping reaches it in fewer iterations.
+  double rgb_lm_initial_lambda = 0.1;
   float rgb_max_abs_residual = 0.3f;  // an intensity difference beyond this is an outlier
   // Huber scale of the intensity residual (IRLS weights, shared/photometric.h); 0: off.
   float rgb_huber = 0.0f;

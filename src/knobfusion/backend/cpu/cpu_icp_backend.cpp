@@ -19,11 +19,12 @@ namespace {
 // The rows' terms (context.row_terms: ICP's or the photometric ones) summed in IcpSums over
 // rows split and joined in a fixed tree.
 template <class Context>
-NormalEquations reduce_rows(const Context& context, int width, int height) {
+NormalEquations reduce_rows(const Context& context, int width, int height,
+                            tbb::enumerable_thread_specific<IcpRowTerms>& row_buffers) {
   const IcpSums total = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<int>(0, height, icp_row_grain(width)), IcpSums{},
       [&](const tbb::blocked_range<int>& rows, IcpSums sums) {
-        IcpRowTerms row;
+        IcpRowTerms& row = row_buffers.local();  // a task runs its rows without yielding
         for (int y = rows.begin(); y < rows.end(); ++y) {
           context.row_terms(y, row);
           sums.add_row(row);
@@ -42,14 +43,14 @@ NormalEquations reduce_rows(const Context& context, int width, int height) {
 NormalEquations CpuIcpBackend::compute(const IcpLevelData& level, const Pose& T_W_C,
                                        const IcpPassSettings& settings) {
   return reduce_rows(IcpTermContext(level, T_W_C, settings), level.depth_m->width(),
-                     level.depth_m->height());
+                     level.depth_m->height(), row_buffers_);
 }
 
 NormalEquations CpuIcpBackend::compute_photometric(const PhotometricLevelData& level,
                                                    const Pose& T_W_C,
                                                    const kf_photometric_params& params) {
   return reduce_rows(PhotometricTermContext(level, T_W_C, params, &photometric_points_),
-                     level.depth_m->width(), level.depth_m->height());
+                     level.depth_m->width(), level.depth_m->height(), row_buffers_);
 }
 
 }  // namespace kf

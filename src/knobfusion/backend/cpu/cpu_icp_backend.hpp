@@ -1,4 +1,7 @@
 #pragma once
+#include <tbb/enumerable_thread_specific.h>
+
+#include "knobfusion/backend/cpu/cpu_icp_terms.hpp"
 #include "knobfusion/backend/cpu/cpu_photometric_terms.hpp"
 #include "knobfusion/backend/icp_backend.hpp"
 
@@ -16,6 +19,9 @@ class CpuIcpBackend final : public IcpBackend {
 
  private:
   PhotometricPoints photometric_points_;  // the level's, kept over its iterations
+  // One row buffer per thread, kept over calls: a fresh one per task cost an allocation and
+  // the zeroing of 9 arrays (a row's terms are rewritten before they are read).
+  tbb::enumerable_thread_specific<IcpRowTerms> row_buffers_;
 };
 
 }  // namespace kf

@@ -7,6 +7,7 @@
 #include <hwy/foreach_target.h>  // must come before highway.h
 #include <hwy/highway.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "knobfusion/backend/cpu/cpu_icp_terms.hpp"
@@ -238,12 +239,10 @@ const kf_float4* as_kf(const Image<Float4>& image) {
 }  // namespace
 
 void IcpRowTerms::pad() {
-  for (int k = count; k < count + kIcpTermPadding; ++k) {
-    x[k] = 0;
-    for (auto& j : J) j[k] = 0.f;
-    r[k] = 0.f;
-    w[k] = 0.f;
-  }
+  std::fill_n(x.begin() + count, kIcpTermPadding, 0);
+  for (auto& j : J) std::fill_n(j.begin() + count, kIcpTermPadding, 0.f);
+  std::fill_n(r.begin() + count, kIcpTermPadding, 0.f);
+  std::fill_n(w.begin() + count, kIcpTermPadding, 0.f);
 }
 
 void IcpRowTerms::reserve(int width) {

@@ -41,10 +41,26 @@ struct Corners {
   VF a, b, c, d;
 };
 
-HWY_INLINE Corners gather_corners(const float* image, const Footprint& f) {
+// Corners a, b (and c, d) are neighbours in memory: one 64-bit gather per lane fetches both, half
+// the gathered elements of four float gathers, then the pairs are split into even and odd floats.
+HWY_INLINE void gather_pairs(const float* image, VI index, VF& left, VF& right) {
   const DF d;
-  return {hn::GatherIndex(d, image, f.a), hn::GatherIndex(d, image, f.b),
-          hn::GatherIndex(d, image, f.c), hn::GatherIndex(d, image, f.d)};
+  const hn::Half<DI> dh;
+  const hn::Repartition<int64_t, DF> d64;    // a lane per pair: half as many as floats
+  const VI bytes = hn::ShiftLeft<2>(index);  // float index to byte offset
+  const auto lower = hn::GatherOffset(d64, reinterpret_cast<const int64_t*>(image),
+                                      hn::PromoteTo(d64, hn::LowerHalf(dh, bytes)));
+  const auto upper = hn::GatherOffset(d64, reinterpret_cast<const int64_t*>(image),
+                                      hn::PromoteTo(d64, hn::UpperHalf(dh, bytes)));
+  left = hn::ConcatEven(d, hn::BitCast(d, upper), hn::BitCast(d, lower));
+  right = hn::ConcatOdd(d, hn::BitCast(d, upper), hn::BitCast(d, lower));
+}
+
+HWY_INLINE Corners gather_corners(const float* image, const Footprint& f) {
+  Corners out;
+  gather_pairs(image, f.a, out.a, out.b);
+  gather_pairs(image, f.c, out.c, out.d);
+  return out;
 }
 
 // kf_bilinear_scalar: (1 - ay) ((1 - ax) a + ax b) + ay ((1 - ax) c + ax d).
