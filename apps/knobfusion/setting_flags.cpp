@@ -207,6 +207,11 @@ void SettingFlags::add_to(CLI::App* app) {
               "rgbd: Levenberg-Marquardt damping at the start of a level with the photometric term",
               d.icp.rgb_lm_initial_lambda,
               [](PipelineConfig& c, const double& v) { c.icp.rgb_lm_initial_lambda = v; });
+  add<double>(icp, "--rgb-termination",
+              "rgbd: a level with the photometric term ends once a step is shorter than this, "
+              "taking it (0: ICP's end, --icp-termination)",
+              d.icp.rgb_termination,
+              [](PipelineConfig& c, const double& v) { c.icp.rgb_termination = v; });
   add<float>(icp, "--rgb-max-residual",
              "rgbd: an intensity difference (in [0, 1]) beyond this is an outlier",
              d.icp.rgb_max_abs_residual,

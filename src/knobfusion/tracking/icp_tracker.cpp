@@ -34,6 +34,7 @@ void validate(const IcpTrackerConfig& c) {
   require_positive(c.termination, "termination", true);
   require_positive(c.lm_initial_lambda, "lm_initial_lambda", true);
   require_positive(c.rgb_lm_initial_lambda, "rgb_lm_initial_lambda", true);
+  require_positive(c.rgb_termination, "rgb_termination", true);
   require_positive(c.iteration_max_translation_m, "iteration_max_translation_m");
   require_positive(c.iteration_max_rotation_deg, "iteration_max_rotation_deg");
   require_positive(c.quality_dist_sq_m2, "quality_dist_sq_m2");
@@ -245,6 +246,10 @@ long IcpTracker::solve_level(const IcpLevelData& data, const PhotometricLevelDat
     limit_step(xi, config_.iteration_max_translation_m,
                config_.iteration_max_rotation_deg * M_PI / 180.0);
     T = orthonormalized(T_good * se3_exp(xi));  // camera-frame update (shared/icp.h)
+    if (photometric != nullptr && xi.norm() < config_.rgb_termination) {
+      T_good = T;  // taken unchecked: a step this short does not raise the cost (InfiniTAM's end)
+      break;
+    }
     if (xi.norm() < config_.termination) break;
   }
   return count_good;
