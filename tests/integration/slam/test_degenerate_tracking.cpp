@@ -17,14 +17,17 @@ struct DegenerateRun {
   double ate_m = 0;
   std::size_t degenerate = 0, with_photometric = 0, tracked = 0;
   long photometric_terms = 0;  // over all frames
+  long iterations = 0;         // LM iterations over all frames and levels
 };
 
-DegenerateRun run_wall(bool rgbd, int rgb_first_level = 0) {
+DegenerateRun run_wall(bool rgbd, int rgb_first_level = 0,
+                       double rgb_termination = IcpTrackerConfig{}.rgb_termination) {
   const synth::SyntheticSequence sequence(
       synth::parse_synthetic_spec("synthetic:scene=wall,trajectory=slide,frames=90"));
   PipelineConfig config;
   config.icp.use_color = rgbd;
   config.icp.rgb_first_level = rgb_first_level;
+  config.icp.rgb_termination = rgb_termination;
   const auto pipeline = test::make_cpu_pipeline(config, sequence.intrinsics());
   DegenerateRun run;
   run.summary = test::run_quietly(*pipeline, sequence);
@@ -35,13 +38,20 @@ DegenerateRun run_wall(bool rgbd, int rgb_first_level = 0) {
     run.degenerate += log.result.tracking.depth_degenerate;
     run.with_photometric += log.result.tracking.photometric_terms > 1000;
     run.photometric_terms += log.result.tracking.photometric_terms;
+    run.iterations += log.result.tracking.iterations;
   }
+  return run;
+}
+
+// The RGB-D tracker with the defaults, run once for the tests that compare against it.
+const DegenerateRun& default_rgbd_run() {
+  static const DegenerateRun run = run_wall(true);
   return run;
 }
 
 TEST(DegenerateTracking, DepthOnlySlidesAlongAPanelWhereRgbdHolds) {
   const DegenerateRun depth = run_wall(false);
-  const DegenerateRun rgbd = run_wall(true);
+  const DegenerateRun& rgbd = default_rgbd_run();
   std::cout << "ATE depth-only " << depth.ate_m * 1000 << " mm, RGB-D " << rgbd.ate_m * 1000
             << " mm; depth-only system degenerate in " << depth.degenerate << " of "
             << depth.tracked << " frames\n";
@@ -50,7 +60,7 @@ TEST(DegenerateTracking, DepthOnlySlidesAlongAPanelWhereRgbdHolds) {
   // ... and reports it: its system is degenerate in (nearly) every frame.
   EXPECT_GE(depth.degenerate, depth.tracked * 9 / 10);
   EXPECT_EQ(depth.summary.depth_degenerate, depth.degenerate);  // report.json's count
-  // The photometric term constrains what the plane does not (measured ~5 mm).
+  // The photometric term constrains what the plane does not (measured 1.2 mm).
   EXPECT_EQ(rgbd.summary.tracking_failures, 0u);
   EXPECT_EQ(rgbd.summary.fused, 90u);
   EXPECT_LT(rgbd.ate_m, 0.015);
@@ -63,16 +73,31 @@ TEST(DegenerateTracking, DepthOnlySlidesAlongAPanelWhereRgbdHolds) {
 // by depth alone (which has no information along the panel, so it keeps the coarse levels'
 // estimate there).
 TEST(DegenerateTracking, CoarseLevelsPhotometricAloneAlsoHold) {
-  const DegenerateRun all = run_wall(true);
+  const DegenerateRun& all = default_rgbd_run();
   const DegenerateRun coarse = run_wall(true, 1);
   std::cout << "ATE RGB-D on levels 0.. " << all.ate_m * 1000 << " mm, on levels 1.. "
             << coarse.ate_m * 1000 << " mm\n";
   EXPECT_EQ(coarse.summary.tracking_failures, 0u);
-  EXPECT_LT(coarse.ate_m, 0.015);  // measured 6.7 mm
+  EXPECT_LT(coarse.ate_m, 0.015);  // measured 4.1 mm
   // The terms reported are level 1's: a quarter of the pixels, but the panel's edges are as
   // long there in pixels (measured 55% of level 0's terms).
   EXPECT_EQ(coarse.with_photometric, coarse.tracked);
   EXPECT_LT(coarse.photometric_terms, all.photometric_terms * 3 / 4);
+}
+
+// --rgb-termination: a level with the photometric term ends once a step is short, taking it.
+// ICP's end (0) evaluates the joint cost again to confirm such steps: more iterations for the
+// same hold on the panel.
+TEST(DegenerateTracking, EndingTheJointSolveEarlyHoldsWithFewerIterations) {
+  const DegenerateRun& early = default_rgbd_run();
+  const DegenerateRun icp_end = run_wall(true, 0, 0.0);
+  std::cout << "RGB-D early end: ATE " << early.ate_m * 1000 << " mm, " << early.iterations
+            << " iterations; ICP's end: " << icp_end.ate_m * 1000 << " mm, " << icp_end.iterations
+            << " iterations\n";
+  EXPECT_EQ(icp_end.summary.tracking_failures, 0u);
+  EXPECT_LT(icp_end.ate_m, 0.015);
+  EXPECT_LT(early.ate_m, 0.015);
+  EXPECT_LT(early.iterations, icp_end.iterations * 9 / 10);
 }
 
 }  // namespace
