@@ -208,8 +208,12 @@ kf_photometric_params IcpTracker::photometric_params() const {
 long IcpTracker::solve_level(const IcpLevelData& data, const PhotometricLevelData* photometric,
                              const IcpPassSettings& pass, int iterations, Pose& T_good,
                              int& iterations_done, NormalEquations& rgb_good) {
-  double lambda =
-      photometric != nullptr ? config_.rgb_lm_initial_lambda : config_.lm_initial_lambda;
+  // How the level starts and ends: ICP's settings, or the joint solve's (rgb_lm_initial_lambda,
+  // rgb_termination; an end of 0 is ICP's).
+  const bool joint = photometric != nullptr;
+  double lambda = joint ? config_.rgb_lm_initial_lambda : config_.lm_initial_lambda;
+  const bool take_last_step = joint && config_.rgb_termination > 0;
+  const double end_step = take_last_step ? config_.rgb_termination : config_.termination;
   double f_good = 1e30;
   long count_good = 0;
   NormalEquations eq_good;
@@ -246,11 +250,12 @@ long IcpTracker::solve_level(const IcpLevelData& data, const PhotometricLevelDat
     limit_step(xi, config_.iteration_max_translation_m,
                config_.iteration_max_rotation_deg * M_PI / 180.0);
     T = orthonormalized(T_good * se3_exp(xi));  // camera-frame update (shared/icp.h)
-    if (photometric != nullptr && xi.norm() < config_.rgb_termination) {
-      T_good = T;  // taken unchecked: a step this short does not raise the cost (InfiniTAM's end)
+    if (xi.norm() < end_step) {
+      // Taken unchecked (InfiniTAM's end: a step this short does not raise the cost), or
+      // dropped (ICP's end).
+      if (take_last_step) T_good = T;
       break;
     }
-    if (xi.norm() < config_.termination) break;
   }
   return count_good;
 }

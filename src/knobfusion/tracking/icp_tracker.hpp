@@ -80,12 +80,13 @@ struct IcpTrackerConfig {
   int rgb_levels = 5;
   int rgb_first_level = 0;
   // lm_initial_lambda on the levels with the photometric term: the joint minimum there lies
-  // 1-3 mm from the coarser level's, and less damping reaches it in fewer iterations.
+  // ~2 mm from where the coarser level left the estimate (docs/tracking.md), and less damping
+  // reaches it in fewer iterations.
   double rgb_lm_initial_lambda = 0.1;
   // A level with the photometric term ends once an LM step is shorter than this (|xi|, m and
   // rad), and takes that step unchecked, as InfiniTAM's tracker ends: ICP's own end (below
   // `termination`, the last step dropped) re-evaluates the joint cost only to confirm steps
-  // too short to matter. 0: ICP's end.
+  // too short to matter. 0: ICP's end there too.
   double rgb_termination = 4e-3;
   float rgb_max_abs_residual = 0.3f;  // an intensity difference beyond this is an outlier
   // Huber scale of the intensity residual (IRLS weights, shared/photometric.h); 0: off.

@@ -7,7 +7,6 @@
 #include <hwy/foreach_target.h>  // must come before highway.h
 #include <hwy/highway.h>
 
-#include <algorithm>
 #include <cstring>
 
 #include "knobfusion/backend/cpu/cpu_icp_terms.hpp"
