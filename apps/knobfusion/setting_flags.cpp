@@ -189,11 +189,19 @@ void SettingFlags::add_to(CLI::App* app) {
               [](PipelineConfig& c, const double& v) { c.icp.min_condition = v; });
 
   add<std::string>(icp, "--track",
-                   "depth (point-to-plane ICP) or rgbd (ICP plus the photometric term against "
-                   "the previous frame; needs colour)",
+                   "depth (point-to-plane ICP) or rgbd (ICP plus a photometric term, "
+                   "--rgb-reference; needs colour)",
                    d.icp.use_color ? "rgbd" : "depth",
                    [](PipelineConfig& c, const std::string& v) { c.icp.use_color = v == "rgbd"; });
   bindings_.back().option->check(CLI::IsMember({"depth", "rgbd"}));
+  add<std::string>(icp, "--rgb-reference",
+                   "rgbd: compare each frame with the previous frame or with the model's colour "
+                   "(model: needs --color)",
+                   rgb_reference_name(d.icp.rgb_reference),
+                   [](PipelineConfig& c, const std::string& v) {
+                     c.icp.rgb_reference = parse_rgb_reference(v);
+                   });
+  bindings_.back().option->check(CLI::IsMember({"frame", "model"}));
   add<double>(icp, "--rgb-weight",
               "rgbd: weight of the mean squared intensity residual against ICP's (m^2)",
               d.icp.rgb_weight, [](PipelineConfig& c, const double& v) { c.icp.rgb_weight = v; });

@@ -52,6 +52,11 @@ class MapBackend {
   // voxel of smallest |sdf| projecting to it, one-pixel holes filled), instead of integrate()
   // followed by raycast().
   virtual void integrate_and_cast(const MapFrame& frame, RaycastResult& out) = 0;
+  // The map's colour at each surface point of `model`, this backend's last raycast() or
+  // integrate_and_cast() (shared/voxel_access.h's kf_read_color_interpolated), into
+  // model.colors: the model's texture as seen from that view, the photometric reference of
+  // `--rgb-reference model`. Throws kf::Error when the map has no colour.
+  virtual void sample_model_colors(RaycastResult& model) = 0;
   // Makes map() hold the latest voxels (device backends download them; meshing needs this).
   virtual void sync_to_host() {}
   // Makes the device hold map()'s contents after they were replaced on the host (a loaded map).

@@ -15,6 +15,9 @@ static_assert(sizeof(Float4) == 16, "Float4 must match OpenCL float4");
 struct RaycastResult {
   Image<Float4> points_W;
   Image<Float4> normals_W;
+  // The model's colour at points_W (MapBackend::sample_model_colors): r, g, b in 0-255, w = 1
+  // where the map holds colour there, else 0. Empty until sampled.
+  Image<Float4> colors;
   PinholeIntrinsics K;
   Pose T_W_C = Pose::Identity();  // the view the maps were cast from
 };

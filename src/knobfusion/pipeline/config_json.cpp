@@ -20,15 +20,22 @@ void to_json(nlohmann::json& j, const RobustKernel& k) {
 void from_json(const nlohmann::json& j, RobustKernel& k) {
   k = parse_robust_kernel(j.get<std::string>());
 }
+// The reference's names are rgb_reference_name's.
+void to_json(nlohmann::json& j, const RgbReference& r) {
+  j = rgb_reference_name(r);
+}
+void from_json(const nlohmann::json& j, RgbReference& r) {
+  r = parse_rgb_reference(j.get<std::string>());
+}
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(
     IcpTrackerConfig, num_levels, rotation_only_levels, iterations, dist_sq_coarse_m2,
     dist_sq_fine_m2, max_normal_angle_deg, interpolate_points, interpolate_normals, robust_kernel,
     robust_coarse_m, robust_fine_m, depth_weight_near_m, depth_weight_far_m, noise_ref_depth_m,
     termination, lm_initial_lambda, iteration_max_translation_m, iteration_max_rotation_deg,
     quality_dist_sq_m2, min_inlier_ratio, max_residual_rms_m, min_condition,
-    frame_max_translation_m, frame_max_rotation_deg, degenerate_condition, use_color, rgb_weight,
-    rgb_levels, rgb_first_level, rgb_lm_initial_lambda, rgb_termination, rgb_max_abs_residual,
-    rgb_huber, rgb_min_gradient, rgb_normalize_exposure)
+    frame_max_translation_m, frame_max_rotation_deg, degenerate_condition, use_color, rgb_reference,
+    rgb_weight, rgb_levels, rgb_first_level, rgb_lm_initial_lambda, rgb_termination,
+    rgb_max_abs_residual, rgb_huber, rgb_min_gradient, rgb_normalize_exposure)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(RaycastSettings, interpolate, refine, minmax,
                                                 max_depth_m)
 NLOHMANN_JSON_SERIALIZE_ENUM(PoseSource, {{PoseSource::kTracking, "tracking"},
@@ -123,6 +130,11 @@ void validate(const PipelineConfig& config) {
   config.map.validate();
   validate(config.icp);
   validate(config.backend);
+  if (config.icp.use_color && config.icp.rgb_reference == RgbReference::kModel &&
+      !(config.fuse_color && config.map.with_color))
+    throw Error(
+        "icp.rgb_reference = model compares each frame with the map's colour, but the map does "
+        "not fuse colour: add --color (fuse_color and map.with_color)");
 }
 
 }  // namespace kf

@@ -74,13 +74,7 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
   }
   fuse_and_cast(depth, frame, result.T_W_C, result);
   accept_pose(result.T_W_C);
-  // This frame is the next one's photometric reference.
-  if (config_.icp.use_color && (has_intensity_ || build_intensity(frame, depth))) {
-    std::swap(intensity_, reference_intensity_);
-    reference_T_W_C_ = result.T_W_C;
-  } else {
-    reference_T_W_C_.reset();
-  }
+  update_reference(frame, depth, result.T_W_C);
   trajectory_.push_back({frame.timestamp_s, result.T_W_C});
   timings_.add("frame", total.elapsed_ms());
   return result;
@@ -93,6 +87,27 @@ bool Pipeline::build_intensity(const RgbdFrame& frame, const DepthImage& depth) 
     build_intensity_pyramid(*frame.color, config_.icp.num_levels, intensity_,
                             config_.icp.rgb_normalize_exposure, config_.icp.rgb_min_gradient);
   return has_intensity_;
+}
+
+void Pipeline::update_reference(const RgbdFrame& frame, const DepthImage& depth,
+                                const Pose& T_W_C) {
+  if (!config_.icp.use_color) return;
+  if (config_.icp.rgb_reference == RgbReference::kModel) {
+    reference_from_model();
+  } else if (has_intensity_ || build_intensity(frame, depth)) {
+    std::swap(intensity_, reference_intensity_);
+    reference_T_W_C_ = T_W_C;
+  } else {
+    reference_T_W_C_.reset();
+  }
+}
+
+void Pipeline::reference_from_model() {
+  ScopedStageTimer t(timings_, "model_color");
+  map_->sample_model_colors(raycast_);
+  build_intensity_pyramid(raycast_.colors, config_.icp.num_levels, reference_intensity_,
+                          config_.icp.rgb_normalize_exposure, config_.icp.rgb_min_gradient);
+  reference_T_W_C_ = raycast_.T_W_C;
 }
 
 Pose Pipeline::initial_estimate() const {
@@ -171,6 +186,8 @@ MapFileState Pipeline::load_map(const std::string& path, const std::optional<Pos
   last_good_T_W_C_ = start;
   forget_motion();
   reference_T_W_C_.reset();  // no previous frame's colour: the next frame tracks on depth
+  if (config_.icp.use_color && config_.icp.rgb_reference == RgbReference::kModel && has_model_)
+    reference_from_model();  // unless the loaded map's colour is the reference
   frames_ = state.frames;
   last_timestamp_s_ = state.timestamp_s;
   return state;

@@ -66,6 +66,10 @@ class Pipeline {
   // RGB-D tracking: the frame's intensity pyramid into intensity_ (false when the frame has no
   // colour of the depth's size or the tracker is depth-only).
   bool build_intensity(const RgbdFrame& frame, const DepthImage& depth);
+  // After a frame is fused: the next frame's photometric reference, this frame's intensity or
+  // the model's colour at raycast_ (icp.rgb_reference).
+  void update_reference(const RgbdFrame& frame, const DepthImage& depth, const Pose& T_W_C);
+  void reference_from_model();
 
   PipelineConfig config_;
   PinholeIntrinsics K_;
@@ -76,7 +80,8 @@ class Pipeline {
   Trajectory trajectory_;
   RaycastResult raycast_;
   DepthPyramid pyramid_;
-  // The photometric term's images: this frame's, and the last fused frame's with its pose.
+  // The photometric term's images: this frame's, and the reference's (the last fused frame's or
+  // the model's) with its pose.
   IntensityPyramid intensity_, reference_intensity_;
   bool has_intensity_ = false;
   std::optional<Pose> reference_T_W_C_;

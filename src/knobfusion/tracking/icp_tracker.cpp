@@ -74,6 +74,16 @@ RobustKernel parse_robust_kernel(const std::string& name) {
   throw Error(fmt::format("unknown robust kernel '{}' (expected none, huber or tukey)", name));
 }
 
+std::string rgb_reference_name(RgbReference reference) {
+  return reference == RgbReference::kModel ? "model" : "frame";
+}
+
+RgbReference parse_rgb_reference(const std::string& name) {
+  for (RgbReference r : {RgbReference::kFrame, RgbReference::kModel})
+    if (rgb_reference_name(r) == name) return r;
+  throw Error(fmt::format("unknown photometric reference '{}' (expected frame or model)", name));
+}
+
 void limit_step(Vector6d& xi, double max_translation_m, double max_rotation_rad) {
   const double t = xi.head<3>().norm() / max_translation_m;
   const double r = xi.tail<3>().norm() / max_rotation_rad;

@@ -21,6 +21,11 @@ enum class RobustKernel : int {
   kTukey = KF_ICP_ROBUST_TUKEY
 };
 
+// What the photometric term compares the frame with (docs/tracking.md, "The reference"): the
+// previous tracked frame's intensity, or the model's colour at the ray cast from the previous
+// pose (the map's fused colour, so the term ties each frame to the map as ICP does).
+enum class RgbReference { kFrame, kModel };
+
 struct IcpTrackerConfig {
   int num_levels = 5;
   int rotation_only_levels = 3;  // the coarsest ones
@@ -71,11 +76,12 @@ struct IcpTrackerConfig {
   double degenerate_condition = 1e-3;
 
   // RGB-D tracking (--track rgbd): the photometric term of shared/photometric.h against the
-  // previous tracked frame's intensity (docs/tracking.md says why not the model's), added to
-  // ICP's as  E = mean ICP r^2 + rgb_weight * mean photometric r^2  on the levels
-  // rgb_first_level .. rgb_levels - 1 (0 is the finest). Needs colour at the depth's size; a
-  // frame without it is tracked on depth alone.
+  // reference (rgb_reference), added to ICP's as
+  //   E = mean ICP r^2 + rgb_weight * mean photometric r^2
+  // on the levels rgb_first_level .. rgb_levels - 1 (0 is the finest). Needs colour at the
+  // depth's size; a frame without it is tracked on depth alone.
   bool use_color = false;
+  RgbReference rgb_reference = RgbReference::kFrame;
   double rgb_weight = 3e-3;  // m^2 per squared intensity unit (intensity in [0, 1])
   int rgb_levels = 5;
   int rgb_first_level = 0;
@@ -98,7 +104,8 @@ struct IcpTrackerConfig {
 };
 
 // The photometric inputs of one frame: its intensity pyramid (the depth pyramid's levels) and
-// the reference's (the previous tracked frame's, taken at pose T_W_V with the same camera).
+// the reference's (the previous tracked frame's or the model's, seen from pose T_W_V with the
+// same camera).
 struct PhotometricFrames {
   const IntensityPyramid* frame = nullptr;
   const IntensityPyramid* reference = nullptr;
@@ -161,6 +168,9 @@ void validate(const IcpTrackerConfig& config);
 
 std::string robust_kernel_name(RobustKernel kernel);
 RobustKernel parse_robust_kernel(const std::string& name);
+// "frame", "model"; parse throws kf::Error otherwise.
+std::string rgb_reference_name(RgbReference reference);
+RgbReference parse_rgb_reference(const std::string& name);
 
 // The joint system  H_icp / n_icp + w H_rgb / n_rgb  (likewise g and the costs): the mean
 // squared residuals of both terms, so that w does not depend on how many pixels each has.

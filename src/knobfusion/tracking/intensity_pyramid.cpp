@@ -13,12 +13,24 @@ void ensure_size(IntensityImage& image, int width, int height) {
   if (image.width() != width || image.height() != height) image.resize(width, height);
 }
 
+// ITU-R BT.601 luma of 0-255 RGB, in [0, 1].
+inline float luma(float r, float g, float b) {
+  return (0.299f * r + 0.587f * g + 0.114f * b) / 255.0f;
+}
+
 void intensity_into(const ColorImage& color, IntensityImage& out) {
   ensure_size(out, color.width(), color.height());
   const Rgb8* in = color.data();
   float* o = out.data();
-  for (std::size_t i = 0; i < color.size(); ++i)
-    o[i] = (0.299f * in[i].r + 0.587f * in[i].g + 0.114f * in[i].b) / 255.0f;
+  for (std::size_t i = 0; i < color.size(); ++i) o[i] = luma(in[i].r, in[i].g, in[i].b);
+}
+
+void intensity_into(const Image<Float4>& colors, IntensityImage& out) {
+  ensure_size(out, colors.width(), colors.height());
+  const Float4* in = colors.data();
+  float* o = out.data();
+  for (std::size_t i = 0; i < colors.size(); ++i)
+    o[i] = in[i].w > 0 ? luma(in[i].x, in[i].y, in[i].z) : -1.0f;
 }
 
 void downsample_into(const IntensityImage& intensity, IntensityImage& out) {
@@ -100,14 +112,18 @@ void intensity_gradients(const IntensityImage& intensity, IntensityImage& grad_x
   }
 }
 
-void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out,
-                             bool normalize, float select_min_gradient) {
+namespace {
+
+// Level 0's intensity is written; exposure, the coarser levels, gradients and selections.
+template <typename Colors>
+void build_levels(const Colors& colors, int num_levels, IntensityPyramid& out, bool normalize,
+                  float select_min_gradient) {
   out.levels.resize(static_cast<std::size_t>(num_levels));
   const float min_sq = select_min_gradient * select_min_gradient;
   for (int l = 0; l < num_levels; ++l) {
     IntensityLevel& level = out.levels[static_cast<std::size_t>(l)];
     if (l == 0) {
-      intensity_into(color, level.intensity);
+      intensity_into(colors, level.intensity);
       if (normalize) normalize_exposure(level.intensity);
     } else {
       downsample_into(out.levels[static_cast<std::size_t>(l - 1)].intensity, level.intensity);
@@ -115,6 +131,18 @@ void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityP
     intensity_gradients(level.intensity, level.grad_x, level.grad_y);
     select_textured(level, min_sq, level.selected);
   }
+}
+
+}  // namespace
+
+void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out,
+                             bool normalize, float select_min_gradient) {
+  build_levels(color, num_levels, out, normalize, select_min_gradient);
+}
+
+void build_intensity_pyramid(const Image<Float4>& model_colors, int num_levels,
+                             IntensityPyramid& out, bool normalize, float select_min_gradient) {
+  build_levels(model_colors, num_levels, out, normalize, select_min_gradient);
 }
 
 }  // namespace kf

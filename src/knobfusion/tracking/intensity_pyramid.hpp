@@ -4,6 +4,7 @@
 // same levels as the depth pyramid.
 #include <vector>
 
+#include "knobfusion/backend/raycast_types.hpp"
 #include "knobfusion/core/image.hpp"
 
 namespace kf {
@@ -47,5 +48,9 @@ void intensity_gradients(const IntensityImage& intensity, IntensityImage& grad_x
 // `selected` keeps the pixels of |gradient| >= select_min_gradient.
 void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out,
                              bool normalize = false, float select_min_gradient = 0.0f);
+// The same from the model's colour (RaycastResult::colors): -1 where it has none.
+void build_intensity_pyramid(const Image<Float4>& model_colors, int num_levels,
+                             IntensityPyramid& out, bool normalize = false,
+                             float select_min_gradient = 0.0f);
 
 }  // namespace kf

@@ -4,6 +4,7 @@
 // says so (frames.csv's depth_degenerate); the RGB-D tracker follows the exact ground truth.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <iostream>
 
 #include "knobfusion/synth/synthetic_sequence.hpp"
@@ -20,14 +21,13 @@ struct DegenerateRun {
   long iterations = 0;         // LM iterations over all frames and levels
 };
 
-DegenerateRun run_wall(bool rgbd, int rgb_first_level = 0,
-                       double rgb_termination = IcpTrackerConfig{}.rgb_termination) {
+// The panel run with the tracker's defaults, or RGB-D, changed by `adjust`.
+DegenerateRun run_wall(bool rgbd, const std::function<void(PipelineConfig&)>& adjust = {}) {
   const synth::SyntheticSequence sequence(
       synth::parse_synthetic_spec("synthetic:scene=wall,trajectory=slide,frames=90"));
   PipelineConfig config;
   config.icp.use_color = rgbd;
-  config.icp.rgb_first_level = rgb_first_level;
-  config.icp.rgb_termination = rgb_termination;
+  if (adjust) adjust(config);
   const auto pipeline = test::make_cpu_pipeline(config, sequence.intrinsics());
   DegenerateRun run;
   run.summary = test::run_quietly(*pipeline, sequence);
@@ -74,7 +74,7 @@ TEST(DegenerateTracking, DepthOnlySlidesAlongAPanelWhereRgbdHolds) {
 // estimate there).
 TEST(DegenerateTracking, CoarseLevelsPhotometricAloneAlsoHold) {
   const DegenerateRun& all = default_rgbd_run();
-  const DegenerateRun coarse = run_wall(true, 1);
+  const DegenerateRun coarse = run_wall(true, [](PipelineConfig& c) { c.icp.rgb_first_level = 1; });
   std::cout << "ATE RGB-D on levels 0.. " << all.ate_m * 1000 << " mm, on levels 1.. "
             << coarse.ate_m * 1000 << " mm\n";
   EXPECT_EQ(coarse.summary.tracking_failures, 0u);
@@ -90,7 +90,8 @@ TEST(DegenerateTracking, CoarseLevelsPhotometricAloneAlsoHold) {
 // same hold on the panel.
 TEST(DegenerateTracking, EndingTheJointSolveEarlyHoldsWithFewerIterations) {
   const DegenerateRun& early = default_rgbd_run();
-  const DegenerateRun icp_end = run_wall(true, 0, 0.0);
+  const DegenerateRun icp_end =
+      run_wall(true, [](PipelineConfig& c) { c.icp.rgb_termination = 0.0; });
   std::cout << "RGB-D early end: ATE " << early.ate_m * 1000 << " mm, " << early.iterations
             << " iterations; ICP's end: " << icp_end.ate_m * 1000 << " mm, " << icp_end.iterations
             << " iterations\n";
@@ -98,6 +99,26 @@ TEST(DegenerateTracking, EndingTheJointSolveEarlyHoldsWithFewerIterations) {
   EXPECT_LT(icp_end.ate_m, 0.015);
   EXPECT_LT(early.ate_m, 0.015);
   EXPECT_LT(early.iterations, icp_end.iterations * 9 / 10);
+}
+
+// --rgb-reference model: the frame compared with the map's colour at the ray cast from the
+// previous pose (the map fusing colour), at the weight docs/tracking.md measured for it.
+TEST(DegenerateTracking, TheModelsColourAsTheReferenceAlsoHolds) {
+  const DegenerateRun& frame = default_rgbd_run();
+  const DegenerateRun model = run_wall(true, [](PipelineConfig& c) {
+    c.icp.rgb_reference = RgbReference::kModel;
+    c.icp.rgb_weight = 2e-2;
+    c.fuse_color = c.map.with_color = true;
+  });
+  std::cout << "RGB-D against the previous frame: ATE " << frame.ate_m * 1000
+            << " mm; against the model's colour: " << model.ate_m * 1000 << " mm\n";
+  EXPECT_EQ(model.summary.tracking_failures, 0u);
+  EXPECT_EQ(model.summary.fused, 90u);
+  EXPECT_EQ(model.with_photometric, model.tracked);
+  // Measured 0.16 mm, against 1.2 mm with the previous frame: the map's colour does not drift
+  // with the frames.
+  EXPECT_LT(model.ate_m, 0.002);
+  EXPECT_LT(model.ate_m, frame.ate_m);
 }
 
 }  // namespace

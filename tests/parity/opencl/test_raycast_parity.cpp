@@ -5,6 +5,9 @@
 // hits and points must agree.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "parity_fixture.hpp"
 
 namespace kf {
@@ -61,6 +64,44 @@ TEST_P(RaycastParity, PointsMatchTheCpuBackend) {
     const test::PointDiff n = test::compare_points(expected.normals_W, got.normals_W, 1e-3);
     EXPECT_EQ(n.hit_mismatch, 0) << scene->name;
     EXPECT_LT(n.max_distance_m, 1e-3) << scene->name;
+  }
+}
+
+// The model's colour at the ray cast's points (map_support.cl's model_colors): the device's
+// points sampled on the device and, the same points, by the CPU backend on the same map.
+TEST(ModelColorParity, ColoursAtTheDevicesPointsMatchTheCpuBackend) {
+  KF_REQUIRE_OPENCL();
+  for (const test::ParityScene* scene : test::parity_scenes()) {
+    MapConfig config = test::parity_map_config();
+    config.with_color = true;
+    CpuMapBackend cpu(config);
+    const ColorImage color = test::parity_color(scene->K);
+    test::fuse_scene(cpu, *scene, &color);
+    OpenClMapBackend device(config, test::parity_device(), OpenClMapKnobs{}, scene->K.width,
+                            scene->K.height);
+    device.map().copy_from(cpu.map());
+    device.upload_map();
+    device.select_visible(scene->K, scene->view.T_W_C);
+    RaycastResult got;
+    device.raycast(scene->K, scene->view.T_W_C, RaycastSettings{}, got);
+    device.sample_model_colors(got);
+    RaycastResult expected = got;
+    expected.colors = Image<Float4>();
+    cpu.sample_model_colors(expected);
+
+    long coloured = 0, mismatched = 0;
+    float max_diff = 0;
+    for (std::size_t i = 0; i < got.colors.size(); ++i) {
+      const Float4 a = expected.colors.data()[i], b = got.colors.data()[i];
+      coloured += a.w > 0;
+      mismatched += a.w != b.w;
+      if (a.w > 0 && b.w > 0)
+        max_diff =
+            std::max({max_diff, std::abs(a.x - b.x), std::abs(a.y - b.y), std::abs(a.z - b.z)});
+    }
+    EXPECT_GT(coloured, static_cast<long>(got.colors.size() / 2)) << scene->name;
+    EXPECT_EQ(mismatched, 0) << scene->name;
+    EXPECT_LT(max_diff, 1e-3f) << scene->name << " (0-255 units)";
   }
 }
 

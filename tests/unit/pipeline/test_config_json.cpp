@@ -25,12 +25,14 @@ TEST(ConfigJson, RoundTripsEverySetting) {
   config.icp.robust_kernel = RobustKernel::kTukey;
   config.icp.iteration_max_rotation_deg = 4.5;
   config.icp.frame_max_translation_m = 0.2;
+  config.icp.rgb_reference = RgbReference::kModel;
   config.backend.map = "opencl";
   config.backend.preset = "gpu";
   config.backend.knobs.fusion = "xyz_loop=wi";
   config.backend.combined = true;
   const nlohmann::json j = to_json_value(config);
   EXPECT_EQ(j["icp"]["robust_kernel"], "tukey");
+  EXPECT_EQ(j["icp"]["rgb_reference"], "model");
   EXPECT_EQ(j["backend"]["map"], "opencl");
   EXPECT_EQ(j["backend"]["icp"], "cpu");
   EXPECT_EQ(j["backend"]["knobs"]["fusion"], "xyz_loop=wi");
@@ -40,6 +42,7 @@ TEST(ConfigJson, RoundTripsEverySetting) {
   EXPECT_EQ(to_json_value(back), j);
   EXPECT_EQ(back.icp.robust_kernel, RobustKernel::kTukey);
   EXPECT_EQ(back.icp.iteration_max_rotation_deg, 4.5);
+  EXPECT_EQ(back.icp.rgb_reference, RgbReference::kModel);
 }
 
 TEST(ConfigJson, RefusesUnknownKeysAndBadValuesNamingThem) {
@@ -66,6 +69,23 @@ TEST(ConfigJson, RefusesUnknownKeysAndBadValuesNamingThem) {
   EXPECT_EQ(error_of({{"fuse_color", 1}}),
             "my.json: setting 'fuse_color' must be true or false, not 1");
   EXPECT_EQ(error_of({{"map", {{"max_weight", 50}}}, {"motion_prior", 1}}), "");  // 1 is a number
+}
+
+TEST(ConfigJson, RefusesAModelPhotometricReferenceWithoutTheMapsColour) {
+  const std::string name = error_of({{"icp", {{"rgb_reference", "keyframe"}}}});
+  EXPECT_NE(name.find("my.json"), std::string::npos) << name;
+  EXPECT_NE(name.find("'keyframe'"), std::string::npos) << name;
+  // The model's colour is the reference only where the map fuses colour.
+  const std::string no_color =
+      error_of({{"icp", {{"use_color", true}, {"rgb_reference", "model"}}}});
+  EXPECT_NE(no_color.find("rgb_reference = model"), std::string::npos) << no_color;
+  EXPECT_NE(no_color.find("--color"), std::string::npos) << no_color;
+  EXPECT_EQ(error_of({{"icp", {{"use_color", true}, {"rgb_reference", "model"}}},
+                      {"fuse_color", true},
+                      {"map", {{"with_color", true}}}}),
+            "");
+  // A depth-only tracker does not read the reference.
+  EXPECT_EQ(error_of({{"icp", {{"rgb_reference", "model"}}}}), "");
 }
 
 }  // namespace

@@ -21,4 +21,9 @@ void CpuMapBackend::integrate_and_cast(const MapFrame& frame, RaycastResult& out
   compute_point_map_normals(out);
 }
 
+void CpuMapBackend::sample_model_colors(RaycastResult& model) {
+  index_.sync(map_);
+  cpu_sample_model_colors(map_, index_, model);
+}
+
 }  // namespace kf

@@ -29,6 +29,7 @@ class CpuMapBackend final : public MapBackend {
   void raycast(const PinholeIntrinsics& K, const Pose& T_W_C, const RaycastSettings& settings,
                RaycastResult& out) override;
   void integrate_and_cast(const MapFrame& frame, RaycastResult& out) override;
+  void sample_model_colors(RaycastResult& model) override;
 
   const RangeImage& last_range_image() const { return range_; }
 
@@ -55,6 +56,9 @@ void cpu_splat_depths(const Image<float>& z_map, float fx, float voxel_m, float 
                       Image<float>& out);
 void cpu_splat_depths(const Image<float>& z_map, float fx, float voxel_m, float mu_m, int radius,
                       Image<float>& out, Image<float>& r_map);
+// kf_read_color_interpolated at every surface point of model.points_W, into model.colors; the
+// blocks are looked up in `index` (map's, synced).
+void cpu_sample_model_colors(const TsdfMap& map, const CpuBlockIndex& index, RaycastResult& model);
 void cpu_cast_rays(const TsdfMap& map, const CpuBlockIndex& index, const RangeImage& range,
                    const PinholeIntrinsics& K, const Pose& T_W_C, const RaycastSettings& settings,
                    RaycastResult& out);

@@ -67,6 +67,8 @@ OpenClMapBackend::OpenClMapBackend(const MapConfig& config, std::shared_ptr<ClDe
     range_max_ = cl::Buffer(ctx, CL_MEM_READ_ONLY, sizeof(float) * tiles);
     points_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_float4) * pixels);
     normals_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_float4) * pixels);
+    model_colors_ =
+        cl::Buffer(ctx, CL_MEM_READ_WRITE, config.with_color ? sizeof(cl_float4) * pixels : 16);
     keys_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_ulong) * pixels);
     combined_depth_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(float) * pixels);
     combined_radius_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(float) * pixels);
@@ -311,6 +313,33 @@ void OpenClMapBackend::raycast(const PinholeIntrinsics& K, const Pose& T_W_C,
     download_maps(out);
   } catch (const cl::Error& e) {
     throw_cl_error(e, "Ray Casting");
+  }
+}
+
+void OpenClMapBackend::sample_model_colors(RaycastResult& model) {
+  if (!map_.config().with_color)
+    throw Error("the model's colour was asked for, but the map holds no colour (--color)");
+  if (model.points_W.width() != width_ || model.points_W.height() != height_)
+    throw Error(fmt::format("OpenCL backend built for {}x{} views got a {}x{} model", width_,
+                            height_, model.points_W.width(), model.points_W.height()));
+  try {
+    // points_ still holds the last cast's points (the model passed in is their download).
+    cl::Kernel k = kernel("map_support.cl", nullptr, "model_colors");
+    k.setArg(0, entries_);
+    k.setArg(1, colors_);
+    k.setArg(2, map_.params());
+    k.setArg(3, points_);
+    k.setArg(4, model_colors_);
+    k.setArg(5, width_);
+    k.setArg(6, height_);
+    run(k, cl::NDRange(round_up(width_, 8), round_up(height_, 8)), cl::NDRange(8, 8),
+        "model_colors");
+    model.colors.resize(width_, height_);
+    device_->queue().enqueueReadBuffer(model_colors_, CL_FALSE, 0,
+                                       sizeof(Float4) * model.colors.size(), model.colors.data());
+    finish_stage();
+  } catch (const cl::Error& e) {
+    throw_cl_error(e, "Model colours");
   }
 }
 

@@ -47,6 +47,7 @@ class OpenClMapBackend final : public MapBackend {
   void raycast(const PinholeIntrinsics& K, const Pose& T_W_C, const RaycastSettings& settings,
                RaycastResult& out) override;
   void integrate_and_cast(const MapFrame& frame, RaycastResult& out) override;
+  void sample_model_colors(RaycastResult& model) override;
   void sync_to_host() override;
   void sync_to_device() override { upload_map(); }
   // Uploads the host map whole (hash table and every allocated block), e.g. after
@@ -77,8 +78,8 @@ class OpenClMapBackend final : public MapBackend {
   OpenClMapKnobs knobs_;
   int width_, height_;
   cl::Buffer entries_, voxels_, colors_, depth_, color_image_, visible_, range_min_, range_max_,
-      points_, normals_, keys_, combined_depth_, combined_radius_, change_slots_, change_values_,
-      new_blocks_;
+      points_, normals_, model_colors_, keys_, combined_depth_, combined_radius_, change_slots_,
+      change_values_, new_blocks_;
   std::size_t change_capacity_ = 0, new_block_capacity_ = 0;
   int num_visible_ = 0;
   cl::Buffer splat_scratch_[3];  // combined_splat_rows' front depth and sums

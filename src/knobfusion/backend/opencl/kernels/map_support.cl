@@ -1,5 +1,5 @@
-/* Small kernels that keep the device map in step with the host's allocation and turn point
- * maps into normal maps. No knobs. */
+/* Small kernels that keep the device map in step with the host's allocation, turn point maps
+ * into normal maps and read the model's colour at them. No knobs. */
 #include "knobfusion/backend/opencl/kernels/kernel_common.h"
 #include "knobfusion/shared/raycast.h"
 #include "knobfusion/shared/tsdf_update.h"
@@ -48,4 +48,24 @@ __kernel void point_normals(__global const float4* points, __global float4* norm
       out = (float4)(n.x, n.y, n.z, 1.0f);
   }
   normals[x + y * width] = out;
+}
+
+/* The CPU backend's cpu_sample_model_colors: kf_read_color_interpolated at each surface point
+ * (r, g, b in 0-255, w = 1), 0 where there is no point or no colour. */
+__kernel void model_colors(__global const kf_hash_entry* entries,
+                           __global const kf_voxel_rgb* colors, kf_map_params params,
+                           __global const float4* points, __global float4* out, int width,
+                           int height) {
+  const int x = (int)get_global_id(0), y = (int)get_global_id(1);
+  if (x >= width || y >= height) return;
+  const int i = x + y * width;
+  const float4 p = points[i];
+  const float inv_voxel = 1.0f / params.voxel_size_m;
+  kf_block_cache cache = kf_block_cache_init();
+  kf_float3 rgb;
+  out[i] = p.w > 0.0f && kf_read_color_interpolated(
+                             entries, colors, params,
+                             kf_f3(p.x * inv_voxel, p.y * inv_voxel, p.z * inv_voxel), &cache, &rgb)
+               ? (float4)(rgb.x, rgb.y, rgb.z, 1.0f)
+               : (float4)(0.0f, 0.0f, 0.0f, 0.0f);
 }
