@@ -4,7 +4,9 @@
 Runs `knobfusion run` on one sequence with --track depth and --track rgbd (and --track rgbd with
 each --variant's extra flags), interleaved (depth rgbd [variants] depth rgbd ...), and prints
 each run's mean track-stage time from report.json, the per-pair ratios to the depth run of the
-same round and their medians. All runs load colour (--color), so they see the same frames.
+same round and their medians. A run with `--rgb-reference model` also reads the model's colour
+once per frame (its "model_color" stage), which counts as tracking time here. All runs load
+colour (--color), so they see the same frames.
 
     bench/scripts/rgbd_stage_ratio.py [--binary build/knobfusion] [--pairs 5] [--frames 300]
                               [--variant "--rgb-first-level 1" ...] [DATASET]
@@ -25,8 +27,8 @@ def track_ms(binary, dataset, frames, flags, out):
     if frames:
         cmd += ["--frames", str(frames)]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    report = json.loads((Path(out) / "report.json").read_text())
-    return report["stages"]["track"]["mean_ms"]
+    stages = json.loads((Path(out) / "report.json").read_text())["stages"]
+    return stages["track"]["mean_ms"] + stages.get("model_color", {}).get("mean_ms", 0.0)
 
 
 def main():

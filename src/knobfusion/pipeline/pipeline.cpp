@@ -83,10 +83,15 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
 bool Pipeline::build_intensity(const RgbdFrame& frame, const DepthImage& depth) {
   has_intensity_ = config_.icp.use_color && frame.color && frame.color->width() == depth.width() &&
                    frame.color->height() == depth.height();
-  if (has_intensity_)
-    build_intensity_pyramid(*frame.color, config_.icp.num_levels, intensity_,
-                            config_.icp.rgb_normalize_exposure, config_.icp.rgb_min_gradient);
-  return has_intensity_;
+  if (!has_intensity_) return false;
+  const IcpTrackerConfig& icp = config_.icp;
+  const ExposureMap exposure = build_intensity_pyramid(
+      *frame.color, icp.num_levels, intensity_, icp.rgb_normalize_exposure, icp.rgb_min_gradient);
+  // The model's colour on the frame's scale (build_intensity_pyramid says why not its own).
+  if (icp.rgb_reference == RgbReference::kModel && reference_T_W_C_)
+    build_intensity_pyramid(raycast_.colors, icp.num_levels, reference_intensity_, exposure,
+                            icp.rgb_min_gradient);
+  return true;
 }
 
 void Pipeline::update_reference(const RgbdFrame& frame, const DepthImage& depth,
@@ -104,9 +109,8 @@ void Pipeline::update_reference(const RgbdFrame& frame, const DepthImage& depth,
 
 void Pipeline::reference_from_model() {
   ScopedStageTimer t(timings_, "model_color");
-  map_->sample_model_colors(raycast_);
-  build_intensity_pyramid(raycast_.colors, config_.icp.num_levels, reference_intensity_,
-                          config_.icp.rgb_normalize_exposure, config_.icp.rgb_min_gradient);
+  map_->sample_model_colors(
+      raycast_);  // its pyramid is built with the next frame's (build_intensity)
   reference_T_W_C_ = raycast_.T_W_C;
 }
 

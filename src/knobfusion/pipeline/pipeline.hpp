@@ -64,10 +64,11 @@ class Pipeline {
   void fuse_and_cast(const DepthImage& depth, const RgbdFrame& frame, const Pose& T_W_C,
                      FrameResult& result);
   // RGB-D tracking: the frame's intensity pyramid into intensity_ (false when the frame has no
-  // colour of the depth's size or the tracker is depth-only).
+  // colour of the depth's size or the tracker is depth-only), and against the model the
+  // reference's from raycast_.colors on the frame's exposure scale.
   bool build_intensity(const RgbdFrame& frame, const DepthImage& depth);
   // After a frame is fused: the next frame's photometric reference, this frame's intensity or
-  // the model's colour at raycast_ (icp.rgb_reference).
+  // the model's colour sampled at raycast_ (icp.rgb_reference).
   void update_reference(const RgbdFrame& frame, const DepthImage& depth, const Pose& T_W_C);
   void reference_from_model();
 

@@ -66,22 +66,28 @@ IntensityImage intensity_of(const ColorImage& color) {
   return out;
 }
 
-void normalize_exposure(IntensityImage& intensity) {
+void apply_exposure(const ExposureMap& map, IntensityImage& intensity) {
+  // Branch-free, so that the loop vectorizes: holes (< 0) pass through unchanged.
+  float* p = intensity.data();
+  for (std::size_t i = 0; i < intensity.size(); ++i) {
+    const float v = p[i], mapped = std::min(
+                              std::max(map.out_mean + map.scale * (v - map.in_mean), 0.0f), 1.0f);
+    p[i] = v >= 0 ? mapped : v;
+  }
+}
+
+ExposureMap normalize_exposure(IntensityImage& intensity) {
   double sum = 0, sum_sq = 0;
   long n = 0;
   for (float v : intensity.pixels())
     if (v >= 0) sum += v, sum_sq += static_cast<double>(v) * v, ++n;
-  if (n < 2) return;
+  if (n < 2) return {};
   const double mean = sum / n, sd = std::sqrt(std::max(sum_sq / n - mean * mean, 0.0));
-  if (!(sd > 1e-6)) return;
-  const float scale = static_cast<float>(kNormalizedSd / sd);
-  const float mean_f = static_cast<float>(mean), target = static_cast<float>(kNormalizedMean);
-  // Branch-free, so that the loop vectorizes: holes (< 0) pass through unchanged.
-  float* p = intensity.data();
-  for (std::size_t i = 0; i < intensity.size(); ++i) {
-    const float v = p[i], mapped = std::min(std::max(target + scale * (v - mean_f), 0.0f), 1.0f);
-    p[i] = v >= 0 ? mapped : v;
-  }
+  if (!(sd > 1e-6)) return {};
+  const ExposureMap map{static_cast<float>(mean), static_cast<float>(kNormalizedSd / sd),
+                        static_cast<float>(kNormalizedMean)};
+  apply_exposure(map, intensity);
+  return map;
 }
 
 IntensityImage downsample_intensity(const IntensityImage& intensity) {
@@ -114,20 +120,13 @@ void intensity_gradients(const IntensityImage& intensity, IntensityImage& grad_x
 
 namespace {
 
-// Level 0's intensity is written; exposure, the coarser levels, gradients and selections.
-template <typename Colors>
-void build_levels(const Colors& colors, int num_levels, IntensityPyramid& out, bool normalize,
-                  float select_min_gradient) {
-  out.levels.resize(static_cast<std::size_t>(num_levels));
+// Builds levels 1.. (and every level's gradients and selection) once level 0's intensity is in.
+void build_levels(int num_levels, IntensityPyramid& out, float select_min_gradient) {
   const float min_sq = select_min_gradient * select_min_gradient;
   for (int l = 0; l < num_levels; ++l) {
     IntensityLevel& level = out.levels[static_cast<std::size_t>(l)];
-    if (l == 0) {
-      intensity_into(colors, level.intensity);
-      if (normalize) normalize_exposure(level.intensity);
-    } else {
+    if (l > 0)
       downsample_into(out.levels[static_cast<std::size_t>(l - 1)].intensity, level.intensity);
-    }
     intensity_gradients(level.intensity, level.grad_x, level.grad_y);
     select_textured(level, min_sq, level.selected);
   }
@@ -135,14 +134,26 @@ void build_levels(const Colors& colors, int num_levels, IntensityPyramid& out, b
 
 }  // namespace
 
-void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out,
-                             bool normalize, float select_min_gradient) {
-  build_levels(color, num_levels, out, normalize, select_min_gradient);
+ExposureMap build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out,
+                                    bool normalize, float select_min_gradient) {
+  out.levels.resize(static_cast<std::size_t>(std::max(num_levels, 0)));
+  if (out.levels.empty()) return {};
+  IntensityImage& level0 = out.levels[0].intensity;
+  intensity_into(color, level0);
+  const ExposureMap exposure = normalize ? normalize_exposure(level0) : ExposureMap{};
+  build_levels(num_levels, out, select_min_gradient);
+  return exposure;
 }
 
 void build_intensity_pyramid(const Image<Float4>& model_colors, int num_levels,
-                             IntensityPyramid& out, bool normalize, float select_min_gradient) {
-  build_levels(model_colors, num_levels, out, normalize, select_min_gradient);
+                             IntensityPyramid& out, const ExposureMap& exposure,
+                             float select_min_gradient) {
+  out.levels.resize(static_cast<std::size_t>(std::max(num_levels, 0)));
+  if (out.levels.empty()) return;
+  IntensityImage& level0 = out.levels[0].intensity;
+  intensity_into(model_colors, level0);
+  apply_exposure(exposure, level0);
+  build_levels(num_levels, out, select_min_gradient);
 }
 
 }  // namespace kf

@@ -32,7 +32,16 @@ IntensityImage intensity_of(const ColorImage& color);
 // the valid pixels to mean kNormalizedMean and standard deviation kNormalizedSd (clamped to
 // [0, 1]), the global gain and bias that consecutive views of one scene share.
 inline constexpr double kNormalizedMean = 0.5, kNormalizedSd = 0.2;
-void normalize_exposure(IntensityImage& intensity);
+
+// The affine map of valid intensities v -> out_mean + scale (v - in_mean), clamped to [0, 1]
+// (identity by default).
+struct ExposureMap {
+  float in_mean = 0.0f, scale = 1.0f, out_mean = 0.0f;
+};
+void apply_exposure(const ExposureMap& map, IntensityImage& intensity);
+// Normalises `intensity` and returns the map it applied (identity when it has fewer than two
+// valid pixels or no contrast).
+ExposureMap normalize_exposure(IntensityImage& intensity);
 
 // Halves an intensity image: the mean of a 2x2 block, -1 unless all four have intensity.
 IntensityImage downsample_intensity(const IntensityImage& intensity);
@@ -46,11 +55,15 @@ void intensity_gradients(const IntensityImage& intensity, IntensityImage& grad_x
 // each with its gradients (their buffers reused when `out` already holds images of the right
 // size).
 // `selected` keeps the pixels of |gradient| >= select_min_gradient.
-void build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out,
-                             bool normalize = false, float select_min_gradient = 0.0f);
-// The same from the model's colour (RaycastResult::colors): -1 where it has none.
+// Returns the exposure map level 0 was normalised with (identity without `normalize`).
+ExposureMap build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out,
+                                    bool normalize = false, float select_min_gradient = 0.0f);
+// The same from the model's colour (RaycastResult::colors; -1 where it has none), level 0 mapped
+// by `exposure`: the frame's own map, so that frame and model are compared on one scale. The
+// model's colour averages many frames and covers only what the map holds, so normalising it over
+// its own pixels would compare two different statistics.
 void build_intensity_pyramid(const Image<Float4>& model_colors, int num_levels,
-                             IntensityPyramid& out, bool normalize = false,
+                             IntensityPyramid& out, const ExposureMap& exposure,
                              float select_min_gradient = 0.0f);
 
 }  // namespace kf

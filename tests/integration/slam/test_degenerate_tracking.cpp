@@ -115,7 +115,7 @@ TEST(DegenerateTracking, TheModelsColourAsTheReferenceAlsoHolds) {
   EXPECT_EQ(model.summary.tracking_failures, 0u);
   EXPECT_EQ(model.summary.fused, 90u);
   EXPECT_EQ(model.with_photometric, model.tracked);
-  // Measured 0.16 mm, against 1.2 mm with the previous frame: the map's colour does not drift
+  // Measured 0.18 mm, against 1.2 mm with the previous frame: the map's colour does not drift
   // with the frames.
   EXPECT_LT(model.ate_m, 0.002);
   EXPECT_LT(model.ate_m, frame.ate_m);

@@ -1,4 +1,4 @@
-// tracking/intensity_pyramid: luma, halving with holes, central-difference gradients.
+// tracking/intensity_pyramid: luma, exposure, halving with holes, central-difference gradients.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -79,6 +79,38 @@ TEST(IntensityPyramid, LevelsHalveAndReuseBuffers) {
   const float* grad_buffer = p.levels[0].grad_x.data();
   build_intensity_pyramid(c, 3, p);
   EXPECT_EQ(p.levels[0].grad_x.data(), grad_buffer);
+}
+
+// The model's colour (--rgb-reference model) goes on the frame's exposure scale: the map the
+// frame was normalised with, applied to the model, so that the same surface under the same
+// exposure compares equal; no colour (w = 0) is no intensity.
+TEST(IntensityPyramid, TheModelsColourTakesTheFramesExposureMap) {
+  ColorImage frame_color(8, 4);
+  Image<Float4> model(8, 4);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 8; ++x) {
+      const auto v = static_cast<unsigned char>(40 + 20 * x + 5 * y);
+      frame_color.at(x, y) = {v, v, v};
+      model.at(x, y) = Float4{float(v), float(v), float(v), 1.0f};
+    }
+  model.at(5, 1).w = 0.0f;
+  IntensityPyramid frame, reference;
+  const ExposureMap exposure = build_intensity_pyramid(frame_color, 2, frame, true);
+  EXPECT_NE(exposure.scale, 1.0f);  // the frame was normalised
+  build_intensity_pyramid(model, 2, reference, exposure);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 8; ++x) {
+      if (x == 5 && y == 1) continue;
+      EXPECT_NEAR(reference.levels[0].intensity.at(x, y), frame.levels[0].intensity.at(x, y), 1e-6f)
+          << x << "," << y;
+    }
+  EXPECT_EQ(reference.levels[0].intensity.at(5, 1), -1.0f);
+  EXPECT_EQ(reference.levels[1].intensity.at(2, 0), -1.0f);  // the hole's 2x2 block
+  EXPECT_NEAR(reference.levels[1].intensity.at(0, 0), frame.levels[1].intensity.at(0, 0), 1e-6f);
+  // Raw (no normalisation): the identity map, the model's luma as it is.
+  const ExposureMap raw = build_intensity_pyramid(frame_color, 2, frame, false);
+  build_intensity_pyramid(model, 2, reference, raw);
+  EXPECT_NEAR(reference.levels[0].intensity.at(1, 0), 60.0f / 255.0f, 1e-6f);
 }
 
 }  // namespace
