@@ -1,6 +1,13 @@
 #include "knobfusion/backend/map_backend.hpp"
 
+#include "knobfusion/core/error.hpp"
+
 namespace kf {
+
+void require_map_color(const TsdfMap& map) {
+  if (map.colors() == nullptr)
+    throw Error("the model's colour was asked for, but the map holds no colour (--color)");
+}
 
 AllocationStats MapBackend::allocate(const MapFrame& frame) {
   return allocator_.allocate(map_, *frame.depth_m, frame.K, frame.T_W_C);

@@ -25,6 +25,9 @@ struct MapFrame {
   Pose T_W_C = Pose::Identity();
 };
 
+// Throws kf::Error when `map` holds no colour: what sample_model_colors reads.
+void require_map_color(const TsdfMap& map);
+
 class MapBackend {
  public:
   explicit MapBackend(const MapConfig& config) : map_(config), allocator_(map_) {}

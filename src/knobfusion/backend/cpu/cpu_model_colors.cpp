@@ -5,14 +5,12 @@
 #include <tbb/parallel_for.h>
 
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
-#include "knobfusion/core/error.hpp"
 #include "knobfusion/shared/voxel_access.h"
 
 namespace kf {
 
 void cpu_sample_model_colors(const TsdfMap& map, const CpuBlockIndex& index, RaycastResult& model) {
-  if (map.colors() == nullptr)
-    throw Error("the model's colour was asked for, but the map holds no colour (--color)");
+  require_map_color(map);
   const int width = model.points_W.width(), height = model.points_W.height();
   if (model.colors.width() != width || model.colors.height() != height)
     model.colors.resize(width, height);

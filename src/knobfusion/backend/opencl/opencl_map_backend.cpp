@@ -317,8 +317,7 @@ void OpenClMapBackend::raycast(const PinholeIntrinsics& K, const Pose& T_W_C,
 }
 
 void OpenClMapBackend::sample_model_colors(RaycastResult& model) {
-  if (!map_.config().with_color)
-    throw Error("the model's colour was asked for, but the map holds no colour (--color)");
+  require_map_color(map_);
   if (model.points_W.width() != width_ || model.points_W.height() != height_)
     throw Error(fmt::format("OpenCL backend built for {}x{} views got a {}x{} model", width_,
                             height_, model.points_W.width(), model.points_W.height()));
