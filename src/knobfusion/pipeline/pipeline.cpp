@@ -109,8 +109,8 @@ void Pipeline::update_reference(const RgbdFrame& frame, const DepthImage& depth,
 
 void Pipeline::reference_from_model() {
   ScopedStageTimer t(timings_, "model_color");
-  map_->sample_model_colors(
-      raycast_);  // its pyramid is built with the next frame's (build_intensity)
+  // Its pyramid is built with the next frame's, on that frame's exposure scale (build_intensity).
+  map_->sample_model_colors(raycast_);
   reference_T_W_C_ = raycast_.T_W_C;
 }
 
@@ -191,7 +191,7 @@ MapFileState Pipeline::load_map(const std::string& path, const std::optional<Pos
   forget_motion();
   reference_T_W_C_.reset();  // no previous frame's colour: the next frame tracks on depth
   if (config_.icp.use_color && config_.icp.rgb_reference == RgbReference::kModel && has_model_)
-    reference_from_model();  // unless the loaded map's colour is the reference
+    reference_from_model();  // the loaded map's own colour is a reference already
   frames_ = state.frames;
   last_timestamp_s_ = state.timestamp_s;
   return state;
