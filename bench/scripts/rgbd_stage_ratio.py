@@ -5,7 +5,8 @@ Runs `knobfusion run` on one sequence with --track depth and --track rgbd (and -
 each --variant's extra flags), interleaved (depth rgbd [variants] depth rgbd ...), and prints
 each run's mean track-stage time from report.json, the per-pair ratios to the depth run of the
 same round and their medians. A run with `--rgb-reference model` also reads the model's colour
-once per frame (its "model_color" stage), which counts as tracking time here. All runs load
+once per frame (its "model_color" stage), which counts as tracking time here; its share is
+printed too (the stage's time over the same round's depth-only track stage). All runs load
 colour (--color), so they see the same frames.
 
     bench/scripts/rgbd_stage_ratio.py [--binary build/knobfusion] [--pairs 5] [--frames 300]
@@ -21,14 +22,16 @@ import tempfile
 from pathlib import Path
 
 
-def track_ms(binary, dataset, frames, flags, out):
+def stage_ms(binary, dataset, frames, flags, out):
+    """(track + model_color, model_color) mean ms of one run."""
     cmd = [binary, "run", dataset, "--out", out, "--no-mesh", "-q", "--previews", "0",
            "--color"] + flags
     if frames:
         cmd += ["--frames", str(frames)]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     stages = json.loads((Path(out) / "report.json").read_text())["stages"]
-    return stages["track"]["mean_ms"] + stages.get("model_color", {}).get("mean_ms", 0.0)
+    color_ms = stages.get("model_color", {}).get("mean_ms", 0.0)
+    return stages["track"]["mean_ms"] + color_ms, color_ms
 
 
 def main():
@@ -44,19 +47,28 @@ def main():
     for variant in args.variant:
         runs[f"rgbd {variant}"] = ["--track", "rgbd"] + shlex.split(variant)
     ratios = {name: [] for name in runs}
+    color_shares = {name: [] for name in runs}
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(args.pairs):
-            depth = track_ms(args.binary, args.dataset, args.frames, ["--track", "depth"],
-                             f"{tmp}/run")
+            depth, _ = stage_ms(args.binary, args.dataset, args.frames, ["--track", "depth"],
+                                f"{tmp}/run")
             line = [f"round {i + 1}: depth {depth:.2f} ms"]
             for name, flags in runs.items():
-                ms = track_ms(args.binary, args.dataset, args.frames, flags, f"{tmp}/run")
+                ms, color_ms = stage_ms(args.binary, args.dataset, args.frames, flags, f"{tmp}/run")
                 ratios[name].append(ms / depth)
-                line.append(f"{name} {ms:.2f} ms (ratio {ms / depth:.3f})")
+                text = f"{name} {ms:.2f} ms (ratio {ms / depth:.3f})"
+                if color_ms > 0:
+                    color_shares[name].append(color_ms / depth)
+                    text += f" of which model_color {color_ms:.2f} ms ({color_ms / depth:.3f})"
+                line.append(text)
             print(", ".join(line), flush=True)
     for name, values in ratios.items():
         print(f"{name}: median ratio {statistics.median(values):.3f} (min {min(values):.3f}, "
               f"max {max(values):.3f}, {len(values)} pairs)")
+        shares = color_shares[name]
+        if shares:
+            print(f"{name}: model_color / depth track median {statistics.median(shares):.3f} "
+                  f"(min {min(shares):.3f}, max {max(shares):.3f})")
 
 
 if __name__ == "__main__":

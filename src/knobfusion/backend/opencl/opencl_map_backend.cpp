@@ -333,7 +333,9 @@ void OpenClMapBackend::sample_model_colors(RaycastResult& model) {
     k.setArg(6, height_);
     run(k, cl::NDRange(round_up(width_, 8), round_up(height_, 8)), cl::NDRange(8, 8),
         "model_colors");
-    model.colors.resize(width_, height_);
+    // Image::resize refills: only a model of another size gets a fresh buffer.
+    if (model.colors.width() != width_ || model.colors.height() != height_)
+      model.colors.resize(width_, height_);
     device_->queue().enqueueReadBuffer(model_colors_, CL_FALSE, 0,
                                        sizeof(Float4) * model.colors.size(), model.colors.data());
     finish_stage();
