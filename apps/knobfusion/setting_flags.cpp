@@ -253,6 +253,9 @@ void SettingFlags::add_to(CLI::App* app) {
                c.fuse_color = true;
                c.map.with_color = true;
              });
+  add_switch(cast, "--no-color-time-align",
+             "use each colour image as captured, not resampled at its depth's instant",
+             [](PipelineConfig& c) { c.align_color_time = false; });
 }
 
 PipelineConfig SettingFlags::resolve() const {

@@ -12,6 +12,9 @@ struct RgbdFrame {
   double timestamp_s = 0;           // depth timestamp
   DepthImage depth_m;               // metres, 0 = no reading
   std::optional<ColorImage> color;  // registered to depth, same size, when available
+  // When the colour was captured, where it is known and not the depth's instant (TUM's streams
+  // run free); the pipeline resamples the colour at the depth's instant (align_color_time).
+  std::optional<double> color_timestamp_s;
   std::string source;               // file the depth came from (for error messages), may be empty
 };
 

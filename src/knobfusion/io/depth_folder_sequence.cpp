@@ -73,8 +73,8 @@ std::unique_ptr<Sequence> open_depth_folder_sequence(const std::string& folder,
   FileListSequenceSpec spec;
   spec.name = folder_name(folder);
   for (std::size_t i = 0; i < names.size(); ++i)
-    spec.frames.push_back(
-        {static_cast<double>(i) / frame_rate_hz, (fs::path(folder) / names[i]).string(), ""});
+    spec.frames.push_back({static_cast<double>(i) / frame_rate_hz,
+                           (fs::path(folder) / names[i]).string(), "", std::nullopt});
   spec.full_intrinsics = intrinsics_of(camera, camera.width, camera.height);
   spec.metres_per_unit = static_cast<float>(1.0 / *camera.depth_scale);
   spec.half_resolution = options.half_resolution;

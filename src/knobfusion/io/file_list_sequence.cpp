@@ -74,6 +74,7 @@ RgbdFrame FileListSequence::load(std::size_t index) const {
   RgbdFrame frame;
   frame.index = index;
   frame.timestamp_s = spec_.frames[index].timestamp_s;
+  frame.color_timestamp_s = spec_.frames[index].color_timestamp_s;
   frame.source = spec_.frames[index].depth_path;
   frame.depth_m = load_depth(index);
   if (!spec_.frames[index].color_path.empty()) frame.color = load_color(index);

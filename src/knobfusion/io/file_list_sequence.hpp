@@ -5,6 +5,7 @@
 // lookup live here. load() is const and touches no shared state, so frames may be loaded from
 // several threads (FramePrefetcher does).
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@ struct FrameFiles {
   double timestamp_s = 0;
   std::string depth_path;
   std::string color_path;  // empty: no colour
+  // The colour image's own capture time, where the sequence records one apart from the depth's.
+  std::optional<double> color_timestamp_s;
 };
 
 struct FileListSequenceSpec {

@@ -29,7 +29,8 @@ std::vector<FrameFiles> frames_from_lists(const std::string& folder, const std::
   frames_to_seconds(depth);
   std::vector<FrameFiles> frames;
   if (!options.load_color) {
-    for (const TimestampedFile& d : depth) frames.push_back({d.timestamp_s, d.path, ""});
+    for (const TimestampedFile& d : depth)
+      frames.push_back({d.timestamp_s, d.path, "", std::nullopt});
     return frames;
   }
   const std::string rgb_list = require_file(folder, "rgb.txt", "needed to load colour");
@@ -39,8 +40,8 @@ std::vector<FrameFiles> frames_from_lists(const std::string& folder, const std::
   for (const auto& d : depth) td.push_back(d.timestamp_s);
   for (const auto& c : rgb) tc.push_back(c.timestamp_s);
   for (const TimestampMatch& m : associate_timestamps(td, tc, options.max_time_diff_s))
-    frames.push_back(
-        {depth[m.first_index].timestamp_s, depth[m.first_index].path, rgb[m.second_index].path});
+    frames.push_back({depth[m.first_index].timestamp_s, depth[m.first_index].path,
+                      rgb[m.second_index].path, std::nullopt});  // rendered at one instant
   if (frames.empty())
     throw InputError(rgb_list, fmt::format("no colour frame within {} s of any depth frame in {}",
                                            options.max_time_diff_s, depth_list));
@@ -54,7 +55,7 @@ std::vector<FrameFiles> frames_from_associations(const std::string& folder, cons
   std::vector<FrameFiles> frames;
   for (std::size_t i = 0; i < pairs.depth.size(); ++i)
     frames.push_back({pairs.depth[i].timestamp_s, pairs.depth[i].path,
-                      options.load_color ? pairs.color[i].path : std::string()});
+                      options.load_color ? pairs.color[i].path : std::string(), std::nullopt});
   return frames;
 }
 

@@ -89,7 +89,8 @@ std::unique_ptr<Sequence> open_seven_scenes_sequence(const std::string& folder,
                        "missing: the frame numbers have a gap");
     const double t = static_cast<double>(i) / kFrameRateHz;
     spec.frames.push_back({t, frame_file(folder, numbers[i], "depth.png"),
-                           options.load_color ? frame_file(folder, numbers[i], "color.png") : ""});
+                           options.load_color ? frame_file(folder, numbers[i], "color.png") : "",
+                           std::nullopt});
     const std::string pose = frame_file(folder, numbers[i], "pose.txt");
     if (fs::exists(pose)) {
       spec.ground_truth.push_back({t, read_pose_file(pose)});

@@ -33,8 +33,8 @@ std::vector<FrameFiles> depth_with_color(const std::string& folder,
   std::vector<FrameFiles> frames;
   frames.reserve(matches.size());
   for (const TimestampMatch& m : matches)
-    frames.push_back(
-        {depth[m.first_index].timestamp_s, depth[m.first_index].path, rgb[m.second_index].path});
+    frames.push_back({depth[m.first_index].timestamp_s, depth[m.first_index].path,
+                      rgb[m.second_index].path, rgb[m.second_index].timestamp_s});
   return frames;
 }
 
@@ -53,7 +53,8 @@ std::unique_ptr<Sequence> open_tum_sequence(const std::string& folder,
   if (options.load_color) {
     spec.frames = depth_with_color(folder, depth, depth_list, options.max_time_diff_s);
   } else {
-    for (const TimestampedFile& d : depth) spec.frames.push_back({d.timestamp_s, d.path, ""});
+    for (const TimestampedFile& d : depth)
+      spec.frames.push_back({d.timestamp_s, d.path, "", std::nullopt});
   }
   const std::string preset =
       options.intrinsics_preset.empty() ? "ros-default" : options.intrinsics_preset;

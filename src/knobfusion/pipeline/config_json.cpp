@@ -45,7 +45,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(BackendConfig, map, icp, device,
                                                 combined)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PipelineConfig, map, preprocess, icp, raycast,
                                                 pose_source, start_at_ground_truth, fuse_color,
-                                                backend, min_valid_fraction, motion_prior)
+                                                backend, min_valid_fraction, motion_prior,
+                                                align_color_time)
 
 namespace {
 

@@ -5,6 +5,7 @@
 #include "knobfusion/core/error.hpp"
 #include "knobfusion/map/mesh_extraction.hpp"
 #include "knobfusion/pipeline/render.hpp"
+#include "knobfusion/tracking/color_time_alignment.hpp"
 #include "knobfusion/tracking/motion_model.hpp"
 
 namespace kf {
@@ -44,6 +45,7 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
     return skip(fmt::format("only {:.1f}% of the depth is valid", 100 * valid_fraction));
 
   has_intensity_ = false;
+  const ColorImage* color = frame_color(frame, depth);
   // Pose: ground truth, the first frame's start, or ICP against the last ray cast.
   if (config_.pose_source == PoseSource::kGroundTruth ||
       (!has_model_ && config_.start_at_ground_truth)) {
@@ -59,7 +61,7 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
     build_depth_pyramid(depth, K_, config_.icp.num_levels, pyramid_);
     PhotometricFrames rgb{&intensity_, &reference_intensity_,
                           reference_T_W_C_.value_or(Pose::Identity())};
-    const bool with_rgb = build_intensity(frame, depth) && reference_T_W_C_;
+    const bool with_rgb = build_intensity(color) && reference_T_W_C_ && !color_off_depth_time_;
     result.tracking =
         tracker_.track(pyramid_, raycast_, initial_estimate(), with_rgb ? &rgb : nullptr);
     result.tracked = result.tracking.ok;
@@ -72,21 +74,51 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
     result.T_W_C = last_good_T_W_C_;
     return skip("the pose is not a valid rigid transform");
   }
-  fuse_and_cast(depth, frame, result.T_W_C, result);
-  accept_pose(result.T_W_C);
-  update_reference(frame, depth, result.T_W_C);
+  fuse_and_cast(depth, color, result.T_W_C, result);
+  accept_pose(result.T_W_C, frame.timestamp_s);
+  update_reference(color, result.T_W_C);
   trajectory_.push_back({frame.timestamp_s, result.T_W_C});
   timings_.add("frame", total.elapsed_ms());
   return result;
 }
 
-bool Pipeline::build_intensity(const RgbdFrame& frame, const DepthImage& depth) {
-  has_intensity_ = config_.icp.use_color && frame.color && frame.color->width() == depth.width() &&
-                   frame.color->height() == depth.height();
+std::optional<Vector6d> Pipeline::velocity_at(const RgbdFrame& frame, const Pose* T_W_C) const {
+  if (T_W_C != nullptr) {
+    if (!last_frame_accepted_) return std::nullopt;
+    return body_velocity(last_good_T_W_C_, *T_W_C, frame.timestamp_s - last_good_timestamp_s_);
+  }
+  if (!previous_good_T_W_C_) return std::nullopt;
+  return body_velocity(*previous_good_T_W_C_, last_good_T_W_C_,
+                       last_good_timestamp_s_ - previous_good_timestamp_s_);
+}
+
+const ColorImage* Pipeline::frame_color(const RgbdFrame& frame, const DepthImage& depth,
+                                        const Pose* T_W_C) {
+  if (!frame.color || frame.color->width() != depth.width() ||
+      frame.color->height() != depth.height())
+    return nullptr;
+  color_off_depth_time_ = false;
+  if (!config_.align_color_time || !frame.color_timestamp_s) return &*frame.color;
+  const double offset_s = *frame.color_timestamp_s - frame.timestamp_s;
+  if (offset_s == 0) return &*frame.color;
+  const std::optional<Vector6d> velocity = velocity_at(frame, T_W_C);
+  // Without a frame-to-frame motion there is nothing to move the colour along.
+  if (!velocity) {
+    color_off_depth_time_ = true;
+    return &*frame.color;
+  }
+  ScopedStageTimer t(timings_, "color_time");
+  align_color_to_depth_time(*frame.color, depth, K_, color_pose_in_depth_frame(*velocity, offset_s),
+                            aligned_color_);
+  return &aligned_color_;
+}
+
+bool Pipeline::build_intensity(const ColorImage* color) {
+  has_intensity_ = config_.icp.use_color && color != nullptr;
   if (!has_intensity_) return false;
   const IcpTrackerConfig& icp = config_.icp;
   const ExposureMap exposure = build_intensity_pyramid(
-      *frame.color, icp.num_levels, intensity_, icp.rgb_normalize_exposure, icp.rgb_min_gradient);
+      *color, icp.num_levels, intensity_, icp.rgb_normalize_exposure, icp.rgb_min_gradient);
   // The model's colour on the frame's scale (build_intensity_pyramid says why not its own).
   if (icp.rgb_reference == RgbReference::kModel && reference_T_W_C_)
     build_intensity_pyramid(raycast_.colors, icp.num_levels, reference_intensity_, exposure,
@@ -94,12 +126,11 @@ bool Pipeline::build_intensity(const RgbdFrame& frame, const DepthImage& depth) 
   return true;
 }
 
-void Pipeline::update_reference(const RgbdFrame& frame, const DepthImage& depth,
-                                const Pose& T_W_C) {
+void Pipeline::update_reference(const ColorImage* color, const Pose& T_W_C) {
   if (!config_.icp.use_color) return;
   if (config_.icp.rgb_reference == RgbReference::kModel) {
     reference_from_model();
-  } else if (has_intensity_ || build_intensity(frame, depth)) {
+  } else if (has_intensity_ || build_intensity(color)) {
     std::swap(intensity_, reference_intensity_);
     reference_T_W_C_ = T_W_C;
   } else {
@@ -119,13 +150,15 @@ Pose Pipeline::initial_estimate() const {
   return extrapolate_pose(*previous_good_T_W_C_, last_good_T_W_C_, config_.motion_prior);
 }
 
-void Pipeline::accept_pose(const Pose& T_W_C) {
+void Pipeline::accept_pose(const Pose& T_W_C, double timestamp_s) {
   if (last_frame_accepted_) {
     previous_good_T_W_C_ = last_good_T_W_C_;
+    previous_good_timestamp_s_ = last_good_timestamp_s_;
   } else {
     previous_good_T_W_C_.reset();
   }
   last_good_T_W_C_ = T_W_C;
+  last_good_timestamp_s_ = timestamp_s;
   last_frame_accepted_ = true;
 }
 
@@ -134,12 +167,9 @@ void Pipeline::forget_motion() {
   last_frame_accepted_ = false;
 }
 
-void Pipeline::fuse_and_cast(const DepthImage& depth, const RgbdFrame& frame, const Pose& T_W_C,
+void Pipeline::fuse_and_cast(const DepthImage& depth, const ColorImage* color, const Pose& T_W_C,
                              FrameResult& result) {
-  const ColorImage* color =
-      config_.fuse_color && frame.color && frame.color->width() == depth.width() ? &*frame.color
-                                                                                 : nullptr;
-  const MapFrame map_frame{&depth, color, K_, T_W_C};
+  const MapFrame map_frame{&depth, config_.fuse_color ? color : nullptr, K_, T_W_C};
   {
     ScopedStageTimer t(timings_, "allocate");
     result.allocation = map_->allocate(map_frame);

@@ -59,17 +59,22 @@ class Pipeline {
 
  private:
   Pose initial_estimate() const;
-  void accept_pose(const Pose& T_W_C);
+  void accept_pose(const Pose& T_W_C, double timestamp_s);
   void forget_motion();
-  void fuse_and_cast(const DepthImage& depth, const RgbdFrame& frame, const Pose& T_W_C,
+  // The frame's colour as tracking and fusion use it (null without colour of the depth's size):
+  // resampled at the depth's instant into aligned_color_ (align_color_time), or as loaded.
+  const ColorImage* frame_color(const RgbdFrame& frame, const DepthImage& depth,
+                                const Pose* T_W_C = nullptr);
+  std::optional<Vector6d> velocity_at(const RgbdFrame& frame, const Pose* T_W_C) const;
+  void fuse_and_cast(const DepthImage& depth, const ColorImage* color, const Pose& T_W_C,
                      FrameResult& result);
-  // RGB-D tracking: the frame's intensity pyramid into intensity_ (false when the frame has no
-  // colour of the depth's size or the tracker is depth-only), and against the model the
-  // reference's from raycast_.colors on the frame's exposure scale.
-  bool build_intensity(const RgbdFrame& frame, const DepthImage& depth);
+  // RGB-D tracking: the frame's intensity pyramid into intensity_ (false without colour or when
+  // the tracker is depth-only), and against the model the reference's from raycast_.colors on
+  // the frame's exposure scale.
+  bool build_intensity(const ColorImage* color);
   // After a frame is fused: the next frame's photometric reference, this frame's intensity or
   // the model's colour sampled at raycast_ (icp.rgb_reference).
-  void update_reference(const RgbdFrame& frame, const DepthImage& depth, const Pose& T_W_C);
+  void update_reference(const ColorImage* color, const Pose& T_W_C);
   void reference_from_model();
 
   PipelineConfig config_;
@@ -91,6 +96,11 @@ class Pipeline {
   // The good pose before last_good_T_W_C_, for the motion prior; only set when the two are
   // consecutive frames (a failed or skipped frame in between resets it).
   std::optional<Pose> previous_good_T_W_C_;
+  // The two poses' depth timestamps: the last frame-to-frame motion's duration.
+  double last_good_timestamp_s_ = 0, previous_good_timestamp_s_ = 0;
+  ColorImage aligned_color_;  // frame_color's resampled colour
+  // frame_color could not resample this frame's colour, captured at another instant.
+  bool color_off_depth_time_ = false;
   bool last_frame_accepted_ = false;
   double last_timestamp_s_ = 0;
   std::uint64_t frames_ = 0;  // frames processed, those of a loaded map included

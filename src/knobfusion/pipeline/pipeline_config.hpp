@@ -27,6 +27,9 @@ struct PipelineConfig {
   // Initial estimate of ICP: the last pose moved on by this fraction of the last frame-to-frame
   // motion (0 = the last pose, InfiniTAM; 1 = constant velocity). See tracking/motion_model.hpp.
   double motion_prior = 0.0;
+  // Resample each colour image at its depth's instant along the last frame-to-frame motion
+  // (tracking/color_time_alignment.hpp), where the frame's colour has a timestamp of its own.
+  bool align_color_time = true;
 };
 
 }  // namespace kf
