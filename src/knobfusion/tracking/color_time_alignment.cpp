@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "knobfusion/backend/shared_conversions.hpp"
 #include "knobfusion/core/error.hpp"
@@ -34,23 +35,24 @@ double mean_depth_m(const DepthImage& depth) {
   return n > 0 ? sum / static_cast<double>(n) : 1.0;
 }
 
-// Bilinear colour at (u, v), clamped to the image.
+// Bilinear colour at (u, v), clamped to the image; the weights in 8-bit fixed point (the
+// result is 8-bit too, and integer arithmetic keeps the per-pixel cost low).
 Rgb8 sample_clamped(const ColorImage& image, float u, float v) {
-  const float max_u = static_cast<float>(image.width() - 1);
-  const float max_v = static_cast<float>(image.height() - 1);
-  u = std::clamp(u, 0.f, max_u);
-  v = std::clamp(v, 0.f, max_v);
+  u = std::clamp(u, 0.f, static_cast<float>(image.width() - 1));
+  v = std::clamp(v, 0.f, static_cast<float>(image.height() - 1));
   const int x0 = std::min(static_cast<int>(u), image.width() - 2);
   const int y0 = std::min(static_cast<int>(v), image.height() - 2);
-  const float ax = u - static_cast<float>(x0), ay = v - static_cast<float>(y0);
-  const Rgb8 a = image.at(x0, y0), b = image.at(x0 + 1, y0);
-  const Rgb8 c = image.at(x0, y0 + 1), d = image.at(x0 + 1, y0 + 1);
-  const auto mix = [&](std::uint8_t pa, std::uint8_t pb, std::uint8_t pc, std::uint8_t pd) {
-    const float top = (1.f - ax) * static_cast<float>(pa) + ax * static_cast<float>(pb);
-    const float bottom = (1.f - ax) * static_cast<float>(pc) + ax * static_cast<float>(pd);
-    return static_cast<std::uint8_t>((1.f - ay) * top + ay * bottom + 0.5f);  // in [0, 255.5)
+  const int wx = static_cast<int>((u - static_cast<float>(x0)) * 256.f + 0.5f);
+  const int wy = static_cast<int>((v - static_cast<float>(y0)) * 256.f + 0.5f);
+  const Rgb8* top = &image.at(x0, y0);
+  const Rgb8* bottom = top + image.width();
+  const auto mix = [&](int a, int b, int c, int d) {
+    const int upper = a * (256 - wx) + b * wx, lower = c * (256 - wx) + d * wx;
+    return static_cast<std::uint8_t>((upper * (256 - wy) + lower * wy + 32768) >> 16);
   };
-  return {mix(a.r, b.r, c.r, d.r), mix(a.g, b.g, c.g, d.g), mix(a.b, b.b, c.b, d.b)};
+  return {mix(top[0].r, top[1].r, bottom[0].r, bottom[1].r),
+          mix(top[0].g, top[1].g, bottom[0].g, bottom[1].g),
+          mix(top[0].b, top[1].b, bottom[0].b, bottom[1].b)};
 }
 
 }  // namespace
@@ -65,20 +67,24 @@ void align_color_to_depth_time(const ColorImage& color, const DepthImage& depth,
   const kf_intrinsics k = to_kf_intrinsics(K);
   const kf_pose T_Cc_D = to_kf_pose(T_D_Cc.inverse());
   const float fallback_m = static_cast<float>(mean_depth_m(depth));
-  tbb::parallel_for(
-      tbb::blocked_range<int>(0, depth.height()), [&](const tbb::blocked_range<int>& rows) {
-        for (int y = rows.begin(); y != rows.end(); ++y)
-          for (int x = 0; x < depth.width(); ++x) {
-            const float d = depth.at(x, y);
-            float u_c, v_c;
-            if (kf_color_source_pixel(k, T_Cc_D, static_cast<float>(x), static_cast<float>(y),
-                                      d > 0 ? d : fallback_m, &u_c, &v_c)) {
-              out.at(x, y) = sample_clamped(color, u_c, v_c);
-            } else {
-              out.at(x, y) = color.at(x, y);
-            }
-          }
-      });
+  std::vector<float> ray_x(static_cast<std::size_t>(depth.width()));
+  for (int x = 0; x < depth.width(); ++x) ray_x[x] = (static_cast<float>(x) - k.cx) / k.fx;
+  tbb::parallel_for(tbb::blocked_range<int>(0, depth.height()),
+                    [&](const tbb::blocked_range<int>& rows) {
+                      for (int y = rows.begin(); y != rows.end(); ++y) {
+                        const float ray_y = (static_cast<float>(y) - k.cy) / k.fy;
+                        for (int x = 0; x < depth.width(); ++x) {
+                          const float d = depth.at(x, y);
+                          float u_c, v_c;
+                          if (kf_color_source_pixel(k, T_Cc_D, ray_x[x], ray_y,
+                                                    d > 0 ? d : fallback_m, &u_c, &v_c)) {
+                            out.at(x, y) = sample_clamped(color, u_c, v_c);
+                          } else {
+                            out.at(x, y) = color.at(x, y);
+                          }
+                        }
+                      }
+                    });
 }
 
 }  // namespace kf

@@ -69,6 +69,11 @@ TEST(TumSequence, ColourIsAssociatedAndUnmatchedDepthDropped) {
   ASSERT_EQ(seq->size(), 3u);
   const RgbdFrame f = seq->load(2);  // depth frame 3
   EXPECT_NEAR(f.timestamp_s, 1305031102.0 + 3 / 30.0, 1e-5);
+  // The colour keeps its own capture time (the pipeline resamples it at the depth's).
+  ASSERT_TRUE(f.color_timestamp_s.has_value());
+  EXPECT_NEAR(*f.color_timestamp_s, 1305031102.110000, 1e-6);
+  const RgbdFrame first = seq->load(0);
+  EXPECT_NEAR(first.color_timestamp_s.value_or(0) - first.timestamp_s, 0.010, 1e-5);
   ASSERT_TRUE(f.color.has_value());
   ASSERT_EQ(f.color->width(), 320);
   EXPECT_EQ(f.color->at(10, 20).b, 120);  // frame 3's blue
