@@ -11,6 +11,7 @@
 #include "knobfusion/backend/cpu/cpu_icp_backend.hpp"
 #include "knobfusion/backend/cpu/cpu_map_backend.hpp"
 #include "knobfusion/pipeline/preprocess.hpp"
+#include "knobfusion/tracking/color_time_alignment.hpp"
 #include "knobfusion/tracking/depth_pyramid.hpp"
 #include "thread_limited_main.hpp"
 
@@ -105,6 +106,21 @@ void BM_IntensityPyramid(benchmark::State& state) {
       });
 }
 
+// Frame i's colour resampled at its depth's instant (tracking/color_time_alignment.hpp), moved
+// as by 15 ms of a hand-held camera's motion (0.3 m/s, 20 degrees/s).
+void BM_ColorTimeAlignment(benchmark::State& state) {
+  const Fr1Frames* f = fr1_frames(state);
+  if (!f) return;
+  const kf::Vector6d velocity = (kf::Vector6d() << 0.2, -0.15, 0.15, 0.2, 0.2, -0.1).finished();
+  const kf::Pose T_D_Cc = kf::color_pose_in_depth_frame(velocity, 0.015);
+  kf::ColorImage aligned;
+  cycle_frames(
+      state, *f, [](std::size_t) {},
+      [&](std::size_t i) {
+        kf::align_color_to_depth_time(f->color[i], f->depth[i], f->K, T_D_Cc, aligned);
+      });
+}
+
 // One finest-level ICP reduction: frame i at its ground-truth pose against the model of i-1.
 void BM_IcpReduction(benchmark::State& state) {
   const Fr1Frames* f = fr1_frames(state);
@@ -156,6 +172,7 @@ KF_STAGE_BENCHMARK(BM_Raycast);
 KF_STAGE_BENCHMARK(BM_RaycastO3);
 KF_STAGE_BENCHMARK(BM_DepthPyramid);
 KF_STAGE_BENCHMARK(BM_IntensityPyramid);
+KF_STAGE_BENCHMARK(BM_ColorTimeAlignment);
 KF_STAGE_BENCHMARK(BM_IcpReduction);
 KF_STAGE_BENCHMARK(BM_Track);
 KF_STAGE_BENCHMARK(BM_TrackRgbd);
