@@ -64,9 +64,12 @@ void TumRecorder::record(const RgbdFrame& frame) {
   std::fprintf(depth_list_.get(), "%s %s\n", stamp.c_str(), depth_name.c_str());
   std::fflush(depth_list_.get());
   if (frame.color) {
-    const std::string rgb_name = "rgb/" + stamp + ".png";
+    // The colour's own instant where it has one (TUM's lists keep both).
+    const std::string rgb_stamp =
+        fmt::format("{:.6f}", frame.color_timestamp_s.value_or(frame.timestamp_s));
+    const std::string rgb_name = "rgb/" + rgb_stamp + ".png";
     write_png_rgb8((fs::path(folder_) / rgb_name).string(), *frame.color);
-    std::fprintf(rgb_list_.get(), "%s %s\n", stamp.c_str(), rgb_name.c_str());
+    std::fprintf(rgb_list_.get(), "%s %s\n", rgb_stamp.c_str(), rgb_name.c_str());
     std::fflush(rgb_list_.get());
   }
   ++frames_;

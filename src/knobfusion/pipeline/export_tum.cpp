@@ -54,8 +54,11 @@ ExportStats export_tum_folder(const Sequence& sequence, const std::string& dir,
     write_png_gray16((root / "depth" / (stamp + ".png")).string(), raw);
     std::fprintf(depth_list.get(), "%s depth/%s.png\n", stamp.c_str(), stamp.c_str());
     if (frame.color) {
-      write_png_rgb8((root / "rgb" / (stamp + ".png")).string(), *frame.color);
-      std::fprintf(rgb_list.get(), "%s rgb/%s.png\n", stamp.c_str(), stamp.c_str());
+      // The colour's own instant where it has one (TUM's lists keep both).
+      const std::string rgb_stamp =
+          fmt::format("{:.6f}", frame.color_timestamp_s.value_or(frame.timestamp_s));
+      write_png_rgb8((root / "rgb" / (rgb_stamp + ".png")).string(), *frame.color);
+      std::fprintf(rgb_list.get(), "%s rgb/%s.png\n", rgb_stamp.c_str(), rgb_stamp.c_str());
     }
     ++stats.frames;
   }

@@ -6,6 +6,9 @@
 //   width=W height=H (1..8192; intrinsics are the default's, rescaled, unless given)
 //   fx= fy= cx= cy= (pixels)      noise=kinect|none             seed=N (unsigned 64-bit)
 //   color=1|0 (also true/false, on/off, yes/no)
+//   color_jitter_ms=J (-100..100): even frames' colour rendered J ms after their depth, odd
+//   frames' J ms before, each stamped with its own instant (a free-running colour stream
+//   whose frames fall on either side of the depth's, as a Kinect v1's do; 0: the same instant)
 // A bare word names a trajectory ("synthetic:orbit") or a scene ("synthetic:sphere_room").
 // Every key may appear once. "synthetic" alone is the system's default input: the hand-held
 // path through "room", 300 frames, 320 x 240, Kinect noise, colour, seed 1.
@@ -31,6 +34,7 @@ struct SyntheticOptions {
   bool noise = true;       // the Kinect model of kinect_noise.hpp with its defaults
   std::uint64_t seed = 1;  // hand-held path and noise (orbit and slide are fixed)
   bool with_color = true;
+  double color_jitter_ms = 0;
 };
 
 // Throws kf::Error naming the spec and the offending item: wrong prefix, unknown key or word,

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "knobfusion/core/error.hpp"
 #include "knobfusion/synth/random.hpp"
 #include "knobfusion/synth/scene_library.hpp"
@@ -20,6 +22,17 @@ Trajectory make_trajectory(const SyntheticOptions& o) {
       break;
   }
   return handheld_trajectory(o.frames, o.seed);
+}
+// The camera `offset_s` after frame `index` (before it when negative): along the motion to the
+// neighbouring frame in that direction (se3 interpolation), held at the trajectory's ends.
+Pose pose_after(const Trajectory& trajectory, std::size_t index, double offset_s) {
+  const std::size_t other = offset_s > 0 ? index + 1 : index - 1;
+  if (offset_s == 0 || (offset_s < 0 && index == 0) || other >= trajectory.size())
+    return trajectory[index].T_W_C;
+  const Pose& from = trajectory[index].T_W_C;
+  const double dt_s = std::abs(trajectory[other].timestamp_s - trajectory[index].timestamp_s);
+  const double s = dt_s > 0 ? std::abs(offset_s) / dt_s : 0.0;
+  return from * se3_exp(s * se3_log(from.inverse() * trajectory[other].T_W_C));
 }
 }  // namespace
 
@@ -51,6 +64,10 @@ RgbdFrame SyntheticSequence::load(std::size_t index) const {
     render.noise = noise_model_;
     render.noise_seed = frame_noise_seed(index);
   }
+  // A jittered colour is rendered on its own, from the camera at its own instant.
+  const double jitter_s = options_.color_jitter_ms / 1000.0 * (index % 2 == 0 ? 1.0 : -1.0);
+  const bool color_apart = options_.with_color && jitter_s != 0;
+  if (color_apart) render.with_color = false;
   RenderedFrame rendered =
       render_frame(scene_, options_.intrinsics, trajectory_[index].T_W_C, render);
   RgbdFrame frame;
@@ -58,6 +75,14 @@ RgbdFrame SyntheticSequence::load(std::size_t index) const {
   frame.timestamp_s = trajectory_[index].timestamp_s;
   frame.depth_m = std::move(rendered.depth_m);
   frame.color = std::move(rendered.color);
+  if (color_apart) {
+    RenderOptions color_only;
+    color_only.with_color = true;
+    frame.color = std::move(render_frame(scene_, options_.intrinsics,
+                                         pose_after(trajectory_, index, jitter_s), color_only)
+                                .color);
+    frame.color_timestamp_s = frame.timestamp_s + jitter_s;
+  }
   frame.source = fmt::format("{}#{}", name(), index);
   return frame;
 }

@@ -15,9 +15,9 @@ namespace kf::synth {
 namespace {
 
 constexpr const char* kPrefix = "synthetic";
-const std::vector<std::string> kKeys = {"scene",  "trajectory", "frames", "width",
-                                        "height", "fx",         "fy",     "cx",
-                                        "cy",     "noise",      "seed",   "color"};
+const std::vector<std::string> kKeys = {
+    "scene", "trajectory", "frames", "width", "height",         "fx", "fy", "cx",
+    "cy",    "noise",      "seed",   "color", "color_jitter_ms"};
 
 std::string joined(const std::vector<std::string>& words) {
   std::string out;
@@ -52,6 +52,15 @@ class SpecParser {
                        positive ? "positive " : ""));
     }
     return static_cast<float>(v);
+  }
+
+  double number(const std::string& key, const std::string& value, double lo, double hi) const {
+    double v = 0;
+    const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+    if (ec != std::errc() || end != value.data() + value.size() || !(v >= lo && v <= hi)) {
+      fail(fmt::format("{}='{}' is not a number in [{}, {}]", key, value, lo, hi));
+    }
+    return v;
   }
 
   bool boolean(const std::string& key, const std::string& value) const {
@@ -182,6 +191,8 @@ SyntheticOptions parse_synthetic_spec(const std::string& spec) {
       options.seed = parser.integer<std::uint64_t>(key, value, 0, UINT64_MAX);
     } else if (key == "color") {
       options.with_color = parser.boolean(key, value);
+    } else if (key == "color_jitter_ms") {
+      options.color_jitter_ms = parser.number(key, value, -100.0, 100.0);
     }
   }
   if (width != options.intrinsics.width || height != options.intrinsics.height) {
@@ -198,15 +209,15 @@ std::string to_spec(const SyntheticOptions& o) {
   const PinholeIntrinsics& K = o.intrinsics;
   return fmt::format(
       "synthetic:scene={},trajectory={},frames={},width={},height={},fx={},fy={},cx={},cy={},"
-      "noise={},seed={},color={}",
+      "noise={},seed={},color={},color_jitter_ms={}",
       o.scene, trajectory_kind_name(o.trajectory), o.frames, K.width, K.height, K.fx, K.fy, K.cx,
-      K.cy, o.noise ? "kinect" : "none", o.seed, o.with_color ? 1 : 0);
+      K.cy, o.noise ? "kinect" : "none", o.seed, o.with_color ? 1 : 0, o.color_jitter_ms);
 }
 
 bool operator==(const SyntheticOptions& a, const SyntheticOptions& b) {
   return a.scene == b.scene && a.trajectory == b.trajectory && a.frames == b.frames &&
          a.intrinsics == b.intrinsics && a.noise == b.noise && a.seed == b.seed &&
-         a.with_color == b.with_color;
+         a.with_color == b.with_color && a.color_jitter_ms == b.color_jitter_ms;
 }
 
 }  // namespace kf::synth

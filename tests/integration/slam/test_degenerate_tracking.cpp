@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <iostream>
+#include <string>
 
 #include "knobfusion/synth/synthetic_sequence.hpp"
 #include "slam_test_util.hpp"
@@ -21,10 +22,12 @@ struct DegenerateRun {
   long iterations = 0;         // LM iterations over all frames and levels
 };
 
-// The panel run with the tracker's defaults, or RGB-D, changed by `adjust`.
-DegenerateRun run_wall(bool rgbd, const std::function<void(PipelineConfig&)>& adjust = {}) {
-  const synth::SyntheticSequence sequence(
-      synth::parse_synthetic_spec("synthetic:scene=wall,trajectory=slide,frames=90"));
+constexpr const char* kPanel = "synthetic:scene=wall,trajectory=slide,frames=90";
+
+// The panel run (or `spec`'s) with the tracker's defaults, or RGB-D, changed by `adjust`.
+DegenerateRun run_wall(bool rgbd, const std::function<void(PipelineConfig&)>& adjust = {},
+                       const std::string& spec = kPanel) {
+  const synth::SyntheticSequence sequence(synth::parse_synthetic_spec(spec));
   PipelineConfig config;
   config.icp.use_color = rgbd;
   if (adjust) adjust(config);
@@ -119,6 +122,33 @@ TEST(DegenerateTracking, TheModelsColourAsTheReferenceAlsoHolds) {
   // with the frames.
   EXPECT_LT(model.ate_m, 0.002);
   EXPECT_LT(model.ate_m, frame.ate_m);
+}
+
+// Colour taken 15 ms after its depth in even frames and 15 ms before it in odd ones, each image
+// stamped with its instant (as a Kinect v1's free-running streams are): resampling the colour
+// at its depth's instant (align_color_time, the default) keeps the model reference on the panel;
+// the colour as captured drags it along the panel.
+TEST(DegenerateTracking, ColourOffItsDepthsInstantIsResampledThere) {
+  const auto model_reference = [](bool align) {
+    return [align](PipelineConfig& c) {
+      c.icp.rgb_reference = RgbReference::kModel;
+      c.icp.rgb_weight = 2e-2;
+      c.fuse_color = c.map.with_color = true;
+      c.align_color_time = align;
+    };
+  };
+  const std::string jittered = std::string(kPanel) + ",color_jitter_ms=15";
+  const DegenerateRun aligned = run_wall(true, model_reference(true), jittered);
+  const DegenerateRun captured = run_wall(true, model_reference(false), jittered);
+  std::cout << "model reference, colour +-15 ms off its depth: ATE resampled "
+            << aligned.ate_m * 1000 << " mm, as captured " << captured.ate_m * 1000 << " mm\n";
+  EXPECT_EQ(aligned.summary.tracking_failures, 0u);
+  // Measured 1.2 mm against 4.6 mm (0.18 mm without the offsets: frame 0's colour, which has
+  // no motion to be moved along, stays off in the map, and frame 1 is tracked on depth alone).
+  EXPECT_LT(aligned.ate_m, 0.002);
+  EXPECT_LT(aligned.ate_m, captured.ate_m / 2);
+  // Frame 1 has no earlier motion to resample along: depth alone; every later frame has colour.
+  EXPECT_EQ(aligned.with_photometric, aligned.tracked - 1);
 }
 
 }  // namespace

@@ -34,5 +34,25 @@ TEST(ExportTum, RoundTripsThroughTheTumReader) {
   }
 }
 
+// Colour taken at another instant than its depth keeps that instant through the export (rgb.txt),
+// and the TUM reader hands it back.
+TEST(ExportTum, ColourKeepsItsOwnTimestamp) {
+  test::TempDir dir;
+  const synth::SyntheticSequence seq(synth::parse_synthetic_spec(
+      "synthetic:wall,slide,width=640,height=480,frames=3,color_jitter_ms=12"));
+  export_tum_folder(seq, dir.path().string(), 3);
+  DatasetOptions options;
+  options.half_resolution = false;
+  options.load_color = true;
+  const auto back = open_dataset_folder(dir.path().string(), options);
+  ASSERT_EQ(back->size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const RgbdFrame a = seq.load(i), b = back->load(i);
+    ASSERT_TRUE(b.color_timestamp_s.has_value());
+    EXPECT_NEAR(*b.color_timestamp_s, *a.color_timestamp_s, 1e-6);
+    EXPECT_NEAR(b.timestamp_s, a.timestamp_s, 1e-6);
+  }
+}
+
 }  // namespace
 }  // namespace kf

@@ -78,6 +78,26 @@ TEST(SyntheticSequence, OutOfRangeFramesAreErrorsNotCrashes) {
   EXPECT_THROW(sequence.render_clean(99), InputError);
 }
 
+// color_jitter_ms: even frames' colour from the camera that much later, odd frames' earlier,
+// each stamped with its instant; the depth stays at the frame's own.
+TEST(SyntheticSequence, JitteredColourIsRenderedAtItsOwnInstant) {
+  const SyntheticSequence plain(small("synthetic:wall,slide,frames=3,noise=none"));
+  const SyntheticSequence jittered(
+      small("synthetic:wall,slide,frames=3,noise=none,color_jitter_ms=15"));
+  for (std::size_t i : {0u, 1u}) {
+    const RgbdFrame a = plain.load(i), b = jittered.load(i);
+    EXPECT_FALSE(a.color_timestamp_s);
+    ASSERT_TRUE(b.color_timestamp_s);
+    EXPECT_NEAR(*b.color_timestamp_s - b.timestamp_s, i == 0 ? 0.015 : -0.015, 1e-12);
+    EXPECT_EQ(a.depth_m.pixels(), b.depth_m.pixels());
+    // The camera slides 0.3 m/s along the panel: 4.5 mm in 15 ms, about a pixel at 1 m.
+    int differing = 0;
+    for (std::size_t p = 0; p < a.color->size(); ++p)
+      differing += a.color->pixels()[p].r != b.color->pixels()[p].r;
+    EXPECT_GT(differing, static_cast<int>(a.color->size() / 50)) << "frame " << i;
+  }
+}
+
 TEST(SyntheticSequence, ColourCanBeTurnedOffAndBadIntrinsicsAreRejected) {
   EXPECT_FALSE(SyntheticSequence(small("synthetic:frames=1,color=0")).load(0).color);
   SyntheticOptions bad;

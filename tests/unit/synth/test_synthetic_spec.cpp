@@ -61,13 +61,15 @@ TEST(SyntheticSpec, ResolutionRescalesIntrinsicsUnlessGiven) {
 TEST(SyntheticSpec, CanonicalSpecRoundTrips) {
   for (const char* spec :
        {"synthetic", "synthetic:orbit,frames=7,noise=none,seed=9,color=0",
-        "synthetic:sphere_room,width=160,height=120,fx=131.25", "synthetic:wall,slide,frames=30"}) {
+        "synthetic:sphere_room,width=160,height=120,fx=131.25", "synthetic:wall,slide,frames=30",
+        "synthetic:wall,slide,color_jitter_ms=-12.5"}) {
     const SyntheticOptions o = parse_synthetic_spec(spec);
     EXPECT_TRUE(parse_synthetic_spec(to_spec(o)) == o) << spec << " -> " << to_spec(o);
   }
   EXPECT_EQ(to_spec(SyntheticOptions{}),
             "synthetic:scene=room,trajectory=handheld,frames=300,width=320,height=240,fx=262.5,"
-            "fy=262.5,cx=159.5,cy=119.5,noise=kinect,seed=1,color=1");
+            "fy=262.5,cx=159.5,cy=119.5,noise=kinect,seed=1,color=1,color_jitter_ms=0");
+  EXPECT_EQ(parse_synthetic_spec("synthetic:color_jitter_ms=15").color_jitter_ms, 15.0);
 }
 
 void expect_error(const std::string& spec, const std::string& fragment) {
@@ -103,6 +105,9 @@ TEST(SyntheticSpec, RejectsBadSpecsWithClearMessages) {
   expect_error("synthetic:fx=0", "fx='0' is not a positive number");
   expect_error("synthetic:cx=nan", "cx='nan'");
   expect_error("synthetic:color=maybe", "color='maybe' is not a boolean");
+  expect_error("synthetic:color_jitter_ms=101",
+               "color_jitter_ms='101' is not a number in [-100, 100]");
+  expect_error("synthetic:color_jitter_ms=fast", "color_jitter_ms='fast'");
   expect_error("synthetic:frames=3,frames=4", "'frames' given twice");
   expect_error("synthetic:orbit,trajectory=handheld", "'trajectory' given twice");
 }
