@@ -123,7 +123,7 @@ inline void track_stage(benchmark::State& state, kf::IcpBackend& icp, bool rgbd 
         const std::size_t prev = i == 0 ? 1 : i - 1;
         kf::build_depth_pyramid(f->depth[i], f->K, config.num_levels, pyramid);
         if (rgbd) build_intensity(i, intensity);
-        const kf::PhotometricFrames rgb{&intensity, &reference, f->T_W_C[prev]};
+        const kf::PhotometricFrames rgb{&intensity, &reference, f->T_W_C[prev], {}};
         iterations +=
             tracker.track(pyramid, maps[prev], f->T_W_C[prev], rgbd ? &rgb : nullptr).iterations;
       });

@@ -231,6 +231,10 @@ void SettingFlags::add_to(CLI::App* app) {
              "rgbd: pixels of the reference with a flatter intensity (per pixel) carry no term",
              d.icp.rgb_min_gradient,
              [](PipelineConfig& c, const float& v) { c.icp.rgb_min_gradient = v; });
+  add<int>(icp, "--rgb-channels",
+           "rgbd: 1 compares luma, 3 red, green and blue, each channel a term of its own",
+           d.icp.rgb_channels, [](PipelineConfig& c, const int& v) { c.icp.rgb_channels = v; });
+  bindings_.back().option->check(CLI::IsMember({1, 3}));
   add_switch(icp, "--rgb-raw-exposure",
              "rgbd: compare raw intensities (no per-frame exposure normalization)",
              [](PipelineConfig& c) { c.icp.rgb_normalize_exposure = false; });

@@ -22,6 +22,16 @@ struct NormalEquations {
   double weighted_sq_residual = 0;                                      // sum w r^2
   double sq_residual = 0;  // sum r^2 (unweighted, for reporting)
   long count = 0;          // accepted matches
+
+  // The system of both sets of terms (each term counted once).
+  NormalEquations& operator+=(const NormalEquations& other) {
+    H += other.H;
+    g += other.g;
+    weighted_sq_residual += other.weighted_sq_residual;
+    sq_residual += other.sq_residual;
+    count += other.count;
+    return *this;
+  }
 };
 
 // One level's inputs: the frame's depth (and normals) and the model maps cast from view V.

@@ -35,7 +35,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(
     quality_dist_sq_m2, min_inlier_ratio, max_residual_rms_m, min_condition,
     frame_max_translation_m, frame_max_rotation_deg, degenerate_condition, use_color, rgb_reference,
     rgb_weight, rgb_levels, rgb_first_level, rgb_lm_initial_lambda, rgb_termination,
-    rgb_max_abs_residual, rgb_huber, rgb_min_gradient, rgb_normalize_exposure)
+    rgb_max_abs_residual, rgb_huber, rgb_min_gradient, rgb_normalize_exposure, rgb_channels)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(RaycastSettings, interpolate, refine, minmax,
                                                 max_depth_m)
 NLOHMANN_JSON_SERIALIZE_ENUM(PoseSource, {{PoseSource::kTracking, "tracking"},

@@ -59,8 +59,10 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
   } else {
     ScopedStageTimer t(timings_, "track");
     build_depth_pyramid(depth, K_, config_.icp.num_levels, pyramid_);
-    PhotometricFrames rgb{&intensity_, &reference_intensity_,
+    PhotometricFrames rgb{&intensity_[0], &reference_intensity_[0],
                           reference_T_W_C_.value_or(Pose::Identity())};
+    for (int c = 1; c < config_.icp.rgb_channels; ++c)
+      rgb.more_channels.push_back({&intensity_[c], &reference_intensity_[c]});
     const bool with_rgb = build_intensity(color) && reference_T_W_C_ && !color_off_depth_time_;
     result.tracking =
         tracker_.track(pyramid_, raycast_, initial_estimate(), with_rgb ? &rgb : nullptr);
@@ -117,12 +119,17 @@ bool Pipeline::build_intensity(const ColorImage* color) {
   has_intensity_ = config_.icp.use_color && color != nullptr;
   if (!has_intensity_) return false;
   const IcpTrackerConfig& icp = config_.icp;
-  const ExposureMap exposure = build_intensity_pyramid(
-      *color, icp.num_levels, intensity_, icp.rgb_normalize_exposure, icp.rgb_min_gradient);
-  // The model's colour on the frame's scale (build_intensity_pyramid says why not its own).
-  if (icp.rgb_reference == RgbReference::kModel && reference_T_W_C_)
-    build_intensity_pyramid(raycast_.colors, icp.num_levels, reference_intensity_, exposure,
-                            icp.rgb_min_gradient);
+  constexpr ColorChannel kRgb[3] = {ColorChannel::kRed, ColorChannel::kGreen, ColorChannel::kBlue};
+  for (int c = 0; c < icp.rgb_channels; ++c) {
+    const ColorChannel channel = icp.rgb_channels == 1 ? ColorChannel::kLuma : kRgb[c];
+    const ExposureMap exposure =
+        build_intensity_pyramid(*color, icp.num_levels, intensity_[c], icp.rgb_normalize_exposure,
+                                icp.rgb_min_gradient, channel);
+    // The model's colour on the frame's scale (build_intensity_pyramid says why not its own).
+    if (icp.rgb_reference == RgbReference::kModel && reference_T_W_C_)
+      build_intensity_pyramid(raycast_.colors, icp.num_levels, reference_intensity_[c], exposure,
+                              icp.rgb_min_gradient, channel);
+  }
   return true;
 }
 

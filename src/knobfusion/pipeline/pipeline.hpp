@@ -1,6 +1,7 @@
 #pragma once
 // The frame loop: preprocess -> track -> allocate + fuse -> ray cast. One screen: the stages
 // themselves live in tracking/ and backend/.
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -88,7 +89,8 @@ class Pipeline {
   DepthPyramid pyramid_;
   // The photometric term's images: this frame's, and the reference's (the last fused frame's or
   // the model's) with its pose.
-  IntensityPyramid intensity_, reference_intensity_;
+  // Per colour channel (icp.rgb_channels: luma alone, or red, green and blue).
+  std::array<IntensityPyramid, 3> intensity_, reference_intensity_;
   bool has_intensity_ = false;
   std::optional<Pose> reference_T_W_C_;
   bool has_model_ = false;

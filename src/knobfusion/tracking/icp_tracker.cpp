@@ -48,6 +48,9 @@ void validate(const IcpTrackerConfig& c) {
   if (c.rgb_levels < 0) throw Error(fmt::format("ICP setting rgb_levels = {} < 0", c.rgb_levels));
   if (c.rgb_first_level < 0)
     throw Error(fmt::format("ICP setting rgb_first_level = {} < 0", c.rgb_first_level));
+  if (c.rgb_channels != 1 && c.rgb_channels != 3)
+    throw Error(fmt::format("ICP setting rgb_channels = {} is neither 1 (luma) nor 3 (RGB)",
+                            c.rgb_channels));
 }
 
 IcpTracker::IcpTracker(IcpTrackerConfig config, IcpBackend& backend)
@@ -192,22 +195,30 @@ IcpLevelData IcpTracker::level_data(const DepthPyramid& frame, const RaycastResu
   return data;
 }
 
-PhotometricLevelData IcpTracker::photometric_data(const DepthPyramid& frame,
-                                                  const PhotometricFrames& rgb, int level) const {
-  const IntensityLevel& in = rgb.frame->levels[level];
-  const IntensityLevel& ref = rgb.reference->levels[level];
-  PhotometricLevelData data;
-  data.depth_m = &frame.levels[level].depth_m;
-  data.intensity = &in.selected;
-  data.K = frame.levels[level].K;
-  data.intensity_V = &ref.intensity;
-  data.grad_x_V = &ref.grad_x;
-  data.grad_y_V = &ref.grad_y;
-  data.K_V = data.K;
-  data.T_W_V = rgb.T_W_V;
-  static std::atomic<std::uint64_t> next_version{1};
-  data.data_version = next_version++;
-  return data;
+std::vector<PhotometricLevelData> IcpTracker::photometric_data(const DepthPyramid& frame,
+                                                               const PhotometricFrames& rgb,
+                                                               int level) const {
+  std::vector<std::pair<const IntensityPyramid*, const IntensityPyramid*>> channels = {
+      {rgb.frame, rgb.reference}};
+  channels.insert(channels.end(), rgb.more_channels.begin(), rgb.more_channels.end());
+  std::vector<PhotometricLevelData> out;
+  for (const auto& [frame_pyramid, reference_pyramid] : channels) {
+    const IntensityLevel& in = frame_pyramid->levels[level];
+    const IntensityLevel& ref = reference_pyramid->levels[level];
+    PhotometricLevelData data;
+    data.depth_m = &frame.levels[level].depth_m;
+    data.intensity = &in.selected;
+    data.K = frame.levels[level].K;
+    data.intensity_V = &ref.intensity;
+    data.grad_x_V = &ref.grad_x;
+    data.grad_y_V = &ref.grad_y;
+    data.K_V = data.K;
+    data.T_W_V = rgb.T_W_V;
+    static std::atomic<std::uint64_t> next_version{1};
+    data.data_version = next_version++;
+    out.push_back(data);
+  }
+  return out;
 }
 
 kf_photometric_params IcpTracker::photometric_params() const {
@@ -215,7 +226,8 @@ kf_photometric_params IcpTracker::photometric_params() const {
           config_.rgb_huber};
 }
 
-long IcpTracker::solve_level(const IcpLevelData& data, const PhotometricLevelData* photometric,
+long IcpTracker::solve_level(const IcpLevelData& data,
+                             const std::vector<PhotometricLevelData>* photometric,
                              const IcpPassSettings& pass, int iterations, Pose& T_good,
                              int& iterations_done, NormalEquations& rgb_good) {
   // How the level starts and ends: ICP's settings, or the joint solve's (rgb_lm_initial_lambda,
@@ -235,7 +247,10 @@ long IcpTracker::solve_level(const IcpLevelData& data, const PhotometricLevelDat
     if (eq.count < 6) break;
     NormalEquations rgb;
     if (photometric != nullptr) {
-      rgb = backend_.compute_photometric(*photometric, T, rgb_params);
+      // The channels' terms pooled: their sums add, and the mean is over all of them.
+      rgb = backend_.compute_photometric(photometric->front(), T, rgb_params);
+      for (std::size_t c = 1; c < photometric->size(); ++c)
+        rgb += backend_.compute_photometric((*photometric)[c], T, rgb_params);
       eq = joint_equations(eq, rgb, config_.rgb_weight);
     }
     // InfiniTAM's cost, the mean residual over the matches; a step that loses a tenth of the
@@ -280,10 +295,14 @@ TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult&
   }
   build_model_pyramid(model);
   const int levels = std::min<int>(config_.num_levels, static_cast<int>(frame.levels.size()));
-  const bool with_rgb = config_.use_color && rgb != nullptr && rgb->frame != nullptr &&
-                        rgb->reference != nullptr &&
-                        static_cast<int>(rgb->frame->levels.size()) >= levels &&
-                        static_cast<int>(rgb->reference->levels.size()) >= levels;
+  const auto usable = [levels](const IntensityPyramid* p) {
+    return p != nullptr && static_cast<int>(p->levels.size()) >= levels;
+  };
+  bool with_rgb =
+      config_.use_color && rgb != nullptr && usable(rgb->frame) && usable(rgb->reference);
+  if (with_rgb)
+    for (const auto& [frame_pyramid, reference_pyramid] : rgb->more_channels)
+      with_rgb = with_rgb && usable(frame_pyramid) && usable(reference_pyramid);
   IcpLevelData finest;
   // The photometric system at the estimate, on the finest level that has one.
   NormalEquations rgb_finest;
@@ -293,7 +312,7 @@ TrackingResult IcpTracker::track(const DepthPyramid& frame, const RaycastResult&
     const IcpLevelData data = level_data(frame, model, level);
     const bool rgb_here =
         with_rgb && level < config_.rgb_levels && level >= config_.rgb_first_level;
-    PhotometricLevelData rgb_data;
+    std::vector<PhotometricLevelData> rgb_data;
     if (rgb_here) rgb_data = photometric_data(frame, *rgb, level);
     NormalEquations rgb_good;
     result.solve_matches =

@@ -3,6 +3,7 @@
 // over the depth pyramid, the coarsest levels solving rotation only, Levenberg-Marquardt steps
 // with rejection of a step that raises the error, and a quality check of the result.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "knobfusion/backend/icp_backend.hpp"
@@ -101,6 +102,9 @@ struct IcpTrackerConfig {
   // lands: flatter texture carries no term (and costs nothing: intensity_pyramid's selected).
   float rgb_min_gradient = 0.02f;
   bool rgb_normalize_exposure = true;  // intensity_pyramid.hpp's normalize_exposure
+  // 1: the photometric term on luma; 3: on red, green and blue, a term per channel and pixel,
+  // all of them pooled in the one mean that rgb_weight weighs (each channel normalised alone).
+  int rgb_channels = 1;
 };
 
 // The photometric inputs of one frame: its intensity pyramid (the depth pyramid's levels) and
@@ -110,6 +114,9 @@ struct PhotometricFrames {
   const IntensityPyramid* frame = nullptr;
   const IntensityPyramid* reference = nullptr;
   Pose T_W_V = Pose::Identity();
+  // With rgb_channels = 3: frame and reference above hold red, these green and blue (frame,
+  // reference), seen from the same pose.
+  std::vector<std::pair<const IntensityPyramid*, const IntensityPyramid*>> more_channels = {};
 };
 
 struct TrackingResult {
@@ -147,11 +154,12 @@ class IcpTracker {
   // returns the match count of the accepted system (0 when none was accepted).
   // With `photometric`, the joint system (joint_equations); rgb_good is then the photometric
   // system at the accepted estimate.
-  long solve_level(const IcpLevelData& data, const PhotometricLevelData* photometric,
+  long solve_level(const IcpLevelData& data, const std::vector<PhotometricLevelData>* photometric,
                    const IcpPassSettings& pass, int iterations, Pose& T_good, int& iterations_done,
                    NormalEquations& rgb_good);
-  PhotometricLevelData photometric_data(const DepthPyramid& frame, const PhotometricFrames& rgb,
-                                        int level) const;
+  // One per colour channel (rgb.frame's and the more_channels').
+  std::vector<PhotometricLevelData> photometric_data(const DepthPyramid& frame,
+                                                     const PhotometricFrames& rgb, int level) const;
   kf_photometric_params photometric_params() const;
   // `joint`: the system the condition gate reads (the ICP one alone when null).
   void check_quality(const NormalEquations& eq, const NormalEquations* joint, long valid_pixels,

@@ -18,19 +18,40 @@ inline float luma(float r, float g, float b) {
   return (0.299f * r + 0.587f * g + 0.114f * b) / 255.0f;
 }
 
-void intensity_into(const ColorImage& color, IntensityImage& out) {
+// The channel of 0-255 RGB, in [0, 1].
+inline float channel_of(ColorChannel channel, float r, float g, float b) {
+  switch (channel) {
+    case ColorChannel::kRed:
+      return r / 255.0f;
+    case ColorChannel::kGreen:
+      return g / 255.0f;
+    case ColorChannel::kBlue:
+      return b / 255.0f;
+    case ColorChannel::kLuma:
+      break;
+  }
+  return luma(r, g, b);
+}
+
+void intensity_into(const ColorImage& color, IntensityImage& out,
+                    ColorChannel channel = ColorChannel::kLuma) {
   ensure_size(out, color.width(), color.height());
   const Rgb8* in = color.data();
   float* o = out.data();
-  for (std::size_t i = 0; i < color.size(); ++i) o[i] = luma(in[i].r, in[i].g, in[i].b);
+  if (channel == ColorChannel::kLuma) {  // the loop on its own: it vectorizes
+    for (std::size_t i = 0; i < color.size(); ++i) o[i] = luma(in[i].r, in[i].g, in[i].b);
+    return;
+  }
+  for (std::size_t i = 0; i < color.size(); ++i)
+    o[i] = channel_of(channel, in[i].r, in[i].g, in[i].b);
 }
 
-void intensity_into(const Image<Float4>& colors, IntensityImage& out) {
+void intensity_into(const Image<Float4>& colors, IntensityImage& out, ColorChannel channel) {
   ensure_size(out, colors.width(), colors.height());
   const Float4* in = colors.data();
   float* o = out.data();
   for (std::size_t i = 0; i < colors.size(); ++i)
-    o[i] = in[i].w > 0 ? luma(in[i].x, in[i].y, in[i].z) : -1.0f;
+    o[i] = in[i].w > 0 ? channel_of(channel, in[i].x, in[i].y, in[i].z) : -1.0f;
 }
 
 void downsample_into(const IntensityImage& intensity, IntensityImage& out) {
@@ -135,11 +156,12 @@ void build_levels(int num_levels, IntensityPyramid& out, float select_min_gradie
 }  // namespace
 
 ExposureMap build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out,
-                                    bool normalize, float select_min_gradient) {
+                                    bool normalize, float select_min_gradient,
+                                    ColorChannel channel) {
   out.levels.resize(static_cast<std::size_t>(std::max(num_levels, 0)));
   if (out.levels.empty()) return {};
   IntensityImage& level0 = out.levels[0].intensity;
-  intensity_into(color, level0);
+  intensity_into(color, level0, channel);
   const ExposureMap exposure = normalize ? normalize_exposure(level0) : ExposureMap{};
   build_levels(num_levels, out, select_min_gradient);
   return exposure;
@@ -147,11 +169,11 @@ ExposureMap build_intensity_pyramid(const ColorImage& color, int num_levels, Int
 
 void build_intensity_pyramid(const Image<Float4>& model_colors, int num_levels,
                              IntensityPyramid& out, const ExposureMap& exposure,
-                             float select_min_gradient) {
+                             float select_min_gradient, ColorChannel channel) {
   out.levels.resize(static_cast<std::size_t>(std::max(num_levels, 0)));
   if (out.levels.empty()) return;
   IntensityImage& level0 = out.levels[0].intensity;
-  intensity_into(model_colors, level0);
+  intensity_into(model_colors, level0, channel);
   apply_exposure(exposure, level0);
   build_levels(num_levels, out, select_min_gradient);
 }

@@ -27,6 +27,10 @@ struct IntensityPyramid {
 // Luma of 8-bit RGB (ITU-R BT.601: 0.299 R + 0.587 G + 0.114 B), scaled to [0, 1].
 IntensityImage intensity_of(const ColorImage& color);
 
+// What an intensity pyramid holds of the colour: its luma, or one of its channels (scaled to
+// [0, 1]; the tracker's rgb_channels = 3 compares the three separately).
+enum class ColorChannel { kLuma, kRed, kGreen, kBlue };
+
 // Auto exposure changes a frame's brightness by up to 5 % from one frame to the next on TUM
 // fr1 (measured in docs/tracking.md), as much as the texture's contrast at a pixel. This maps
 // the valid pixels to mean kNormalizedMean and standard deviation kNormalizedSd (clamped to
@@ -57,13 +61,15 @@ void intensity_gradients(const IntensityImage& intensity, IntensityImage& grad_x
 // `selected` keeps the pixels of |gradient| >= select_min_gradient.
 // Returns the exposure map level 0 was normalised with (identity without `normalize`).
 ExposureMap build_intensity_pyramid(const ColorImage& color, int num_levels, IntensityPyramid& out,
-                                    bool normalize = false, float select_min_gradient = 0.0f);
+                                    bool normalize = false, float select_min_gradient = 0.0f,
+                                    ColorChannel channel = ColorChannel::kLuma);
 // The same from the model's colour (RaycastResult::colors; -1 where it has none), level 0 mapped
 // by `exposure`: the frame's own map, so that frame and model are compared on one scale. The
 // model's colour averages many frames and covers only what the map holds, so normalising it over
 // its own pixels would compare two different statistics.
 void build_intensity_pyramid(const Image<Float4>& model_colors, int num_levels,
                              IntensityPyramid& out, const ExposureMap& exposure,
-                             float select_min_gradient = 0.0f);
+                             float select_min_gradient = 0.0f,
+                             ColorChannel channel = ColorChannel::kLuma);
 
 }  // namespace kf

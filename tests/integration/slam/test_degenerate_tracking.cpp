@@ -124,6 +124,20 @@ TEST(DegenerateTracking, TheModelsColourAsTheReferenceAlsoHolds) {
   EXPECT_LT(model.ate_m, frame.ate_m);
 }
 
+// rgb_channels = 3: red, green and blue each a term of their own, pooled in one mean.
+TEST(DegenerateTracking, ThreeColourChannelsAlsoHold) {
+  const DegenerateRun& luma = default_rgbd_run();
+  const DegenerateRun rgb = run_wall(true, [](PipelineConfig& c) { c.icp.rgb_channels = 3; });
+  std::cout << "RGB-D on luma: ATE " << luma.ate_m * 1000 << " mm; on three channels "
+            << rgb.ate_m * 1000 << " mm, " << rgb.photometric_terms << " terms against "
+            << luma.photometric_terms << "\n";
+  EXPECT_EQ(rgb.summary.tracking_failures, 0u);
+  EXPECT_LT(rgb.ate_m, 0.015);  // measured 1.2 mm, as on luma
+  EXPECT_EQ(rgb.with_photometric, rgb.tracked);
+  // Three terms per textured pixel where luma has one (each channel has the panel's edges).
+  EXPECT_GT(rgb.photometric_terms, luma.photometric_terms * 2);
+}
+
 // Colour taken 15 ms after its depth in even frames and 15 ms before it in odd ones, each image
 // stamped with its instant (as a Kinect v1's free-running streams are): resampling the colour
 // at its depth's instant (align_color_time, the default) keeps the model reference on the panel;

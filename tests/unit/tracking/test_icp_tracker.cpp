@@ -193,6 +193,7 @@ TEST(IcpTracker, SettingsOutOfRangeAreRefusedByName) {
   refused([](IcpTrackerConfig& c) { c.rgb_weight = -1; }, "rgb_weight");
   refused([](IcpTrackerConfig& c) { c.rgb_levels = -1; }, "rgb_levels");
   refused([](IcpTrackerConfig& c) { c.rgb_first_level = -1; }, "rgb_first_level");
+  refused([](IcpTrackerConfig& c) { c.rgb_channels = 2; }, "rgb_channels = 2");
   refused([](IcpTrackerConfig& c) { c.rgb_lm_initial_lambda = -1; }, "rgb_lm_initial_lambda");
   refused([](IcpTrackerConfig& c) { c.rgb_termination = -1; }, "rgb_termination");
   refused([](IcpTrackerConfig& c) { c.rgb_max_abs_residual = 0; }, "rgb_max_abs_residual");

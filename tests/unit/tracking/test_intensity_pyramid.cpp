@@ -113,5 +113,31 @@ TEST(IntensityPyramid, TheModelsColourTakesTheFramesExposureMap) {
   EXPECT_NEAR(reference.levels[0].intensity.at(1, 0), 60.0f / 255.0f, 1e-6f);
 }
 
+// rgb_channels = 3: a pyramid per colour channel, each the channel in [0, 1], from the frame's
+// colour and from the model's alike.
+TEST(IntensityPyramid, OneChannelOfTheColour) {
+  ColorImage frame_color(4, 2);
+  Image<Float4> model(4, 2);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 4; ++x) {
+      const auto r = static_cast<unsigned char>(10 + 60 * x),
+                 g = static_cast<unsigned char>(200 - 50 * y);
+      frame_color.at(x, y) = {r, g, 7};
+      model.at(x, y) = Float4{float(r), float(g), 7.0f, 1.0f};
+    }
+  IntensityPyramid red, green, blue, luma, model_green;
+  build_intensity_pyramid(frame_color, 1, red, false, 0.0f, ColorChannel::kRed);
+  build_intensity_pyramid(frame_color, 1, green, false, 0.0f, ColorChannel::kGreen);
+  build_intensity_pyramid(frame_color, 1, blue, false, 0.0f, ColorChannel::kBlue);
+  build_intensity_pyramid(frame_color, 1, luma, false, 0.0f);
+  build_intensity_pyramid(model, 1, model_green, ExposureMap{}, 0.0f, ColorChannel::kGreen);
+  EXPECT_NEAR(red.levels[0].intensity.at(2, 1), 130.0f / 255.0f, 1e-6f);
+  EXPECT_NEAR(green.levels[0].intensity.at(2, 1), 150.0f / 255.0f, 1e-6f);
+  EXPECT_NEAR(blue.levels[0].intensity.at(2, 1), 7.0f / 255.0f, 1e-6f);
+  EXPECT_NEAR(model_green.levels[0].intensity.at(2, 1), 150.0f / 255.0f, 1e-6f);
+  EXPECT_NEAR(luma.levels[0].intensity.at(2, 1), (0.299f * 130 + 0.587f * 150 + 0.114f * 7) / 255,
+              1e-6f);
+}
+
 }  // namespace
 }  // namespace kf
