@@ -15,7 +15,7 @@ struct RgbdFrame {
   // When the colour was captured, where it is known and not the depth's instant (TUM's streams
   // run free); the pipeline resamples the colour at the depth's instant (align_color_time).
   std::optional<double> color_timestamp_s;
-  std::string source;               // file the depth came from (for error messages), may be empty
+  std::string source;  // file the depth came from (for error messages), may be empty
 };
 
 }  // namespace kf
