@@ -84,33 +84,23 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
   return result;
 }
 
-std::optional<Vector6d> Pipeline::velocity_at(const RgbdFrame& frame, const Pose* T_W_C) const {
-  if (T_W_C != nullptr) {
-    if (!last_frame_accepted_) return std::nullopt;
-    return body_velocity(last_good_T_W_C_, *T_W_C, frame.timestamp_s - last_good_timestamp_s_);
-  }
-  if (!previous_good_T_W_C_) return std::nullopt;
-  return body_velocity(*previous_good_T_W_C_, last_good_T_W_C_,
-                       last_good_timestamp_s_ - previous_good_timestamp_s_);
-}
-
-const ColorImage* Pipeline::frame_color(const RgbdFrame& frame, const DepthImage& depth,
-                                        const Pose* T_W_C) {
+const ColorImage* Pipeline::frame_color(const RgbdFrame& frame, const DepthImage& depth) {
+  color_off_depth_time_ = false;
   if (!frame.color || frame.color->width() != depth.width() ||
       frame.color->height() != depth.height())
     return nullptr;
-  color_off_depth_time_ = false;
   if (!config_.align_color_time || !frame.color_timestamp_s) return &*frame.color;
   const double offset_s = *frame.color_timestamp_s - frame.timestamp_s;
   if (offset_s == 0) return &*frame.color;
-  const std::optional<Vector6d> velocity = velocity_at(frame, T_W_C);
-  // Without a frame-to-frame motion there is nothing to move the colour along.
-  if (!velocity) {
+  // Without the last frame-to-frame motion there is nothing to move the colour along.
+  if (!previous_good_T_W_C_) {
     color_off_depth_time_ = true;
     return &*frame.color;
   }
   ScopedStageTimer t(timings_, "color_time");
-  align_color_to_depth_time(*frame.color, depth, K_, color_pose_in_depth_frame(*velocity, offset_s),
+  const Vector6d velocity = body_velocity(*previous_good_T_W_C_, last_good_T_W_C_,
+                                          last_good_timestamp_s_ - previous_good_timestamp_s_);
+  align_color_to_depth_time(*frame.color, depth, K_, color_pose_in_depth_frame(velocity, offset_s),
                             aligned_color_);
   return &aligned_color_;
 }

@@ -64,9 +64,7 @@ class Pipeline {
   void forget_motion();
   // The frame's colour as tracking and fusion use it (null without colour of the depth's size):
   // resampled at the depth's instant into aligned_color_ (align_color_time), or as loaded.
-  const ColorImage* frame_color(const RgbdFrame& frame, const DepthImage& depth,
-                                const Pose* T_W_C = nullptr);
-  std::optional<Vector6d> velocity_at(const RgbdFrame& frame, const Pose* T_W_C) const;
+  const ColorImage* frame_color(const RgbdFrame& frame, const DepthImage& depth);
   void fuse_and_cast(const DepthImage& depth, const ColorImage* color, const Pose& T_W_C,
                      FrameResult& result);
   // RGB-D tracking: the frame's intensity pyramid into intensity_ (false without colour or when
