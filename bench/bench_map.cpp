@@ -112,7 +112,7 @@ void BM_ColorTimeAlignment(benchmark::State& state) {
   const Fr1Frames* f = fr1_frames(state);
   if (!f) return;
   const kf::Vector6d velocity = (kf::Vector6d() << 0.2, -0.15, 0.15, 0.2, 0.2, -0.1).finished();
-  const kf::Pose T_D_Cc = kf::color_pose_in_depth_frame(velocity, 0.015);
+  const kf::Pose T_D_Cc = kf::se3_exp(velocity * 0.015);
   kf::ColorImage aligned;
   cycle_frames(
       state, *f, [](std::size_t) {},

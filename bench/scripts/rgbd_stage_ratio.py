@@ -74,7 +74,7 @@ def main():
     for name, values in ratios.items():
         print(f"{name}: median ratio {statistics.median(values):.3f} (min {min(values):.3f}, "
               f"max {max(values):.3f}, {len(values)} pairs)")
-        if any(with_time[name][i] != values[i] for i in range(len(values))):
+        if with_time[name] != values:
             print(f"{name}: with color_time, median ratio {statistics.median(with_time[name]):.3f} "
                   f"(min {min(with_time[name]):.3f}, max {max(with_time[name]):.3f})")
         shares = color_shares[name]

@@ -35,6 +35,10 @@ Pose se3_exp(const Vector6d& twist) {
   return T;
 }
 
+Pose pose_power(const Pose& T, double alpha) {
+  return se3_exp(alpha * se3_log(T));
+}
+
 Vector6d se3_log(const Pose& T) {
   const Eigen::AngleAxisd aa(T.linear());
   const Eigen::Vector3d phi = aa.angle() * aa.axis();

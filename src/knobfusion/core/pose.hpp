@@ -15,6 +15,9 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 Pose se3_exp(const Vector6d& twist);
 // The inverse of se3_exp.
 Vector6d se3_log(const Pose& T);
+// The fraction `alpha` of the motion T, taken in the Lie algebra: se3_exp(alpha * se3_log(T))
+// (0: none, 1: T, 2: T twice; a constant velocity's motion over alpha times T's duration).
+Pose pose_power(const Pose& T, double alpha);
 
 // Rotation angle of T in radians, in [0, pi].
 double rotation_angle_rad(const Pose& T);

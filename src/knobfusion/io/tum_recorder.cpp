@@ -54,6 +54,10 @@ TumRecorder::TumRecorder(const std::string& folder, const PinholeIntrinsics& K)
 
 TumRecorder::~TumRecorder() = default;
 
+std::string tum_color_stamp(const RgbdFrame& frame) {
+  return fmt::format("{:.6f}", frame.color_timestamp_s.value_or(frame.timestamp_s));
+}
+
 void TumRecorder::record(const RgbdFrame& frame) {
   if (frame.depth_m.width() != K_.width || frame.depth_m.height() != K_.height)
     throw Error(fmt::format("{}: frame {} is {}x{}, the recording {}x{}", folder_, frame.index,
@@ -64,9 +68,7 @@ void TumRecorder::record(const RgbdFrame& frame) {
   std::fprintf(depth_list_.get(), "%s %s\n", stamp.c_str(), depth_name.c_str());
   std::fflush(depth_list_.get());
   if (frame.color) {
-    // The colour's own instant where it has one (TUM's lists keep both).
-    const std::string rgb_stamp =
-        fmt::format("{:.6f}", frame.color_timestamp_s.value_or(frame.timestamp_s));
+    const std::string rgb_stamp = tum_color_stamp(frame);
     const std::string rgb_name = "rgb/" + rgb_stamp + ".png";
     write_png_rgb8((fs::path(folder_) / rgb_name).string(), *frame.color);
     std::fprintf(rgb_list_.get(), "%s %s\n", rgb_stamp.c_str(), rgb_name.c_str());

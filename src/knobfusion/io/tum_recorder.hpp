@@ -13,6 +13,10 @@
 
 namespace kf {
 
+// A TUM list's timestamp of a frame's colour ("%.6f" s, the list's and the file name's): the
+// colour's own capture time where it has one, else its depth's.
+std::string tum_color_stamp(const RgbdFrame& frame);
+
 class TumRecorder {
  public:
   // Creates `folder` (which must not hold a recording already: depth.txt) and its camera.json.

@@ -10,6 +10,7 @@
 #include "knobfusion/core/error.hpp"
 #include "knobfusion/io/image_io.hpp"
 #include "knobfusion/io/trajectory_io.hpp"
+#include "knobfusion/io/tum_recorder.hpp"
 
 namespace kf {
 
@@ -54,9 +55,7 @@ ExportStats export_tum_folder(const Sequence& sequence, const std::string& dir,
     write_png_gray16((root / "depth" / (stamp + ".png")).string(), raw);
     std::fprintf(depth_list.get(), "%s depth/%s.png\n", stamp.c_str(), stamp.c_str());
     if (frame.color) {
-      // The colour's own instant where it has one (TUM's lists keep both).
-      const std::string rgb_stamp =
-          fmt::format("{:.6f}", frame.color_timestamp_s.value_or(frame.timestamp_s));
+      const std::string rgb_stamp = tum_color_stamp(frame);
       write_png_rgb8((root / "rgb" / (rgb_stamp + ".png")).string(), *frame.color);
       std::fprintf(rgb_list.get(), "%s rgb/%s.png\n", rgb_stamp.c_str(), rgb_stamp.c_str());
     }

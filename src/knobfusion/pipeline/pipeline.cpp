@@ -45,7 +45,8 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
     return skip(fmt::format("only {:.1f}% of the depth is valid", 100 * valid_fraction));
 
   has_intensity_ = false;
-  const ColorImage* color = frame_color(frame, depth);
+  const FrameColor frame_rgb = frame_color(frame, depth);
+  const ColorImage* color = frame_rgb.image;
   // Pose: ground truth, the first frame's start, or ICP against the last ray cast.
   if (config_.pose_source == PoseSource::kGroundTruth ||
       (!has_model_ && config_.start_at_ground_truth)) {
@@ -63,7 +64,7 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
                           reference_T_W_C_.value_or(Pose::Identity())};
     for (int c = 1; c < config_.icp.rgb_channels; ++c)
       rgb.more_channels.push_back({&intensity_[c], &reference_intensity_[c]});
-    const bool with_rgb = build_intensity(color) && reference_T_W_C_ && !color_off_depth_time_;
+    const bool with_rgb = build_intensity(color) && reference_T_W_C_ && frame_rgb.at_depth_time;
     result.tracking =
         tracker_.track(pyramid_, raycast_, initial_estimate(), with_rgb ? &rgb : nullptr);
     result.tracked = result.tracking.ok;
@@ -84,25 +85,22 @@ FrameResult Pipeline::process(const RgbdFrame& frame,
   return result;
 }
 
-const ColorImage* Pipeline::frame_color(const RgbdFrame& frame, const DepthImage& depth) {
-  color_off_depth_time_ = false;
+Pipeline::FrameColor Pipeline::frame_color(const RgbdFrame& frame, const DepthImage& depth) {
   if (!frame.color || frame.color->width() != depth.width() ||
       frame.color->height() != depth.height())
-    return nullptr;
-  if (!config_.align_color_time || !frame.color_timestamp_s) return &*frame.color;
+    return {};
+  if (!config_.align_color_time || !frame.color_timestamp_s) return {&*frame.color, true};
   const double offset_s = *frame.color_timestamp_s - frame.timestamp_s;
-  if (offset_s == 0) return &*frame.color;
+  if (offset_s == 0) return {&*frame.color, true};
   // Without the last frame-to-frame motion there is nothing to move the colour along.
-  if (!previous_good_T_W_C_) {
-    color_off_depth_time_ = true;
-    return &*frame.color;
-  }
+  if (!previous_good_T_W_C_) return {&*frame.color, false};
   ScopedStageTimer t(timings_, "color_time");
-  const Vector6d velocity = body_velocity(*previous_good_T_W_C_, last_good_T_W_C_,
-                                          last_good_timestamp_s_ - previous_good_timestamp_s_);
-  align_color_to_depth_time(*frame.color, depth, K_, color_pose_in_depth_frame(velocity, offset_s),
-                            aligned_color_);
-  return &aligned_color_;
+  align_color_to_depth_time(
+      *frame.color, depth, K_,
+      color_pose_in_depth_frame(*previous_good_T_W_C_, last_good_T_W_C_,
+                                last_good_timestamp_s_ - previous_good_timestamp_s_, offset_s),
+      aligned_color_);
+  return {&aligned_color_, true};
 }
 
 bool Pipeline::build_intensity(const ColorImage* color) {

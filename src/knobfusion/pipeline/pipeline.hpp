@@ -63,8 +63,14 @@ class Pipeline {
   void accept_pose(const Pose& T_W_C, double timestamp_s);
   void forget_motion();
   // The frame's colour as tracking and fusion use it (null without colour of the depth's size):
-  // resampled at the depth's instant into aligned_color_ (align_color_time), or as loaded.
-  const ColorImage* frame_color(const RgbdFrame& frame, const DepthImage& depth);
+  // resampled at the depth's instant into aligned_color_ (align_color_time), or as loaded;
+  // at_depth_time is false when it was taken at another instant and there was no last motion to
+  // move it along (the frame is then tracked on depth alone).
+  struct FrameColor {
+    const ColorImage* image = nullptr;
+    bool at_depth_time = true;
+  };
+  FrameColor frame_color(const RgbdFrame& frame, const DepthImage& depth);
   void fuse_and_cast(const DepthImage& depth, const ColorImage* color, const Pose& T_W_C,
                      FrameResult& result);
   // RGB-D tracking: the frame's intensity pyramid into intensity_ (false without colour or when
@@ -99,8 +105,6 @@ class Pipeline {
   // The two poses' depth timestamps: the last frame-to-frame motion's duration.
   double last_good_timestamp_s_ = 0, previous_good_timestamp_s_ = 0;
   ColorImage aligned_color_;  // frame_color's resampled colour
-  // frame_color could not resample this frame's colour, captured at another instant.
-  bool color_off_depth_time_ = false;
   bool last_frame_accepted_ = false;
   double last_timestamp_s_ = 0;
   std::uint64_t frames_ = 0;  // frames processed, those of a loaded map included

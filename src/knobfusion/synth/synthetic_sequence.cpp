@@ -32,7 +32,7 @@ Pose pose_after(const Trajectory& trajectory, std::size_t index, double offset_s
   const Pose& from = trajectory[index].T_W_C;
   const double dt_s = std::abs(trajectory[other].timestamp_s - trajectory[index].timestamp_s);
   const double s = dt_s > 0 ? std::abs(offset_s) / dt_s : 0.0;
-  return from * se3_exp(s * se3_log(from.inverse() * trajectory[other].T_W_C));
+  return from * pose_power(from.inverse() * trajectory[other].T_W_C, s);
 }
 }  // namespace
 

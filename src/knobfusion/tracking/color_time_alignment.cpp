@@ -13,13 +13,10 @@
 
 namespace kf {
 
-Vector6d body_velocity(const Pose& T_W_prev, const Pose& T_W_last, double dt_s) {
-  if (!(dt_s > 0)) return Vector6d::Zero();
-  return se3_log(T_W_prev.inverse() * T_W_last) / dt_s;
-}
-
-Pose color_pose_in_depth_frame(const Vector6d& velocity, double offset_s) {
-  return se3_exp(velocity * offset_s);
+Pose color_pose_in_depth_frame(const Pose& T_W_prev, const Pose& T_W_last, double dt_s,
+                               double offset_s) {
+  if (!(dt_s > 0)) return Pose::Identity();
+  return pose_power(T_W_prev.inverse() * T_W_last, offset_s / dt_s);
 }
 
 namespace {

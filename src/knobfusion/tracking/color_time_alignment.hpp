@@ -8,13 +8,12 @@
 
 namespace kf {
 
-// The camera's body velocity (a twist per second, se3_log's order) between two poses
-// dt_s apart: T_W(t) = T_W_last * se3_exp(velocity * (t - t_last)) at constant velocity.
-Vector6d body_velocity(const Pose& T_W_prev, const Pose& T_W_last, double dt_s);
-
 // The colour camera's pose at depth time + offset_s relative to the depth camera's at depth
-// time, at constant body velocity: T_D_Cc = se3_exp(velocity * offset_s).
-Pose color_pose_in_depth_frame(const Vector6d& velocity, double offset_s);
+// time, when the camera keeps the constant body velocity of its motion from T_W_prev to
+// T_W_last over dt_s: pose_power(T_W_prev^-1 T_W_last, offset_s / dt_s); identity when dt_s is
+// not positive.
+Pose color_pose_in_depth_frame(const Pose& T_W_prev, const Pose& T_W_last, double dt_s,
+                               double offset_s);
 
 // Resamples `color` (captured from pose T_D_Cc relative to the depth camera, same size and
 // intrinsics K as `depth`) at the depth's instant, bilinearly. A pixel without depth takes its

@@ -44,17 +44,18 @@ int max_channel_difference(const ColorImage& a, const ColorImage& b, int margin)
   return worst;
 }
 
-TEST(ColorTimeAlignment, VelocityOfTwoPosesMovesOnAsTheirMotion) {
+TEST(ColorTimeAlignment, TheColoursPoseMovesOnAlongTheLastMotion) {
   Vector6d twist;
   twist << 0.3, -0.1, 0.05, 0.2, -0.4, 0.1;  // per second
   const Pose T_W_prev = se3_exp((Vector6d() << 1, 2, 3, 0.1, 0.2, 0.3).finished());
   const Pose T_W_last = T_W_prev * se3_exp(twist * 0.033);
-  const Vector6d velocity = body_velocity(T_W_prev, T_W_last, 0.033);
-  EXPECT_TRUE(velocity.isApprox(twist, 1e-9)) << velocity.transpose();
-  // 15 ms later along the same motion, as seen from the last pose.
-  const Pose T_D_Cc = color_pose_in_depth_frame(velocity, 0.015);
-  EXPECT_TRUE(T_D_Cc.isApprox(se3_exp(twist * 0.015), 1e-9));
-  EXPECT_TRUE(body_velocity(T_W_prev, T_W_last, 0.0).isZero());  // no duration: no motion
+  // 15 ms after the depth (and before it) along the same motion, seen from the depth's pose.
+  EXPECT_TRUE(color_pose_in_depth_frame(T_W_prev, T_W_last, 0.033, 0.015)
+                  .isApprox(se3_exp(twist * 0.015), 1e-9));
+  EXPECT_TRUE(color_pose_in_depth_frame(T_W_prev, T_W_last, 0.033, -0.015)
+                  .isApprox(se3_exp(twist * -0.015), 1e-9));
+  // No duration: no motion.
+  EXPECT_TRUE(color_pose_in_depth_frame(T_W_prev, T_W_last, 0.0, 0.015).isApprox(Pose::Identity()));
 }
 
 TEST(ColorTimeAlignment, ResamplesAPlaneSeenFromTheColoursPoseAsTheDepthCameraSawIt) {
